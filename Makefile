@@ -1,0 +1,31 @@
+# One-command set-up: `make run` (the main job) and `make test` (the test suite).
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: run test lint bench reproduce baseline clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+## run: create the environment and run `biped learn --joint hip --strides 200`
+run: $(STAMP)
+	$(BIN)/biped learn --joint hip --strides 200
+
+## test: create/update the environment with test extras and run the test suite
+test: $(STAMP)
+	$(BIN)/python -m pytest
+
+lint: $(STAMP)
+	$(BIN)/ruff check biped_cli tests benchmarks
+
+## bench: print the speed figures quoted in the README
+bench: $(STAMP)
+	$(BIN)/python benchmarks/bench.py
+
+clean:
+	rm -rf $(VENV) build *.egg-info

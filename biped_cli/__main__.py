@@ -1,0 +1,3 @@
+from biped_cli.cli import main
+
+main()

@@ -1,0 +1,37 @@
+"""Errors a user can fix, each carrying its exit code; the CLI prints them as one line."""
+
+from __future__ import annotations
+
+
+class BipedError(Exception):
+    """A known, user-facing failure: the message says what is wrong and what to do."""
+
+    exit_code = 2
+
+
+class ConfigError(BipedError):
+    """A configuration file or option is missing, malformed or out of range."""
+
+
+class StoreError(BipedError):
+    """The lookup store is missing data, corrupt, or of an unknown schema."""
+
+    exit_code = 3
+
+
+class OutputError(BipedError):
+    """An output location cannot be written."""
+
+    exit_code = 4
+
+
+class ModelError(BipedError):
+    """The robot model (URDF) is missing, malformed or lacks a named joint."""
+
+    exit_code = 5
+
+
+class NotFoundError(BipedError):
+    """Detection ran but found no ball (not a crash, not a guess)."""
+
+    exit_code = 10
