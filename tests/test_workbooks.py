@@ -1,0 +1,113 @@
+"""Workbook round trip: sheet count, thesis headers and layout, values equal to the records."""
+
+import numpy as np
+import pytest
+from openpyxl import load_workbook
+
+from biped_cli.envs import make_env
+from biped_cli.runner import Rngs, learn
+from biped_cli.workbooks import (
+    GRAPH_HEADERS,
+    INTERMEDIATE_HEADERS,
+    final_headers,
+    sheet_name,
+    write_all,
+)
+
+N = 12
+
+
+@pytest.fixture(scope="module")
+def written(tmp_path_factory):
+    from biped_cli.config import resolve
+
+    cfg = resolve()
+    rec = learn(make_env(cfg, "hip"), cfg, N, Rngs.from_seed(3, "hip")).records
+    folder = tmp_path_factory.mktemp("wb")
+    paths = write_all(rec, folder, "hip", "learning", N, cfg.task.actions)
+    return rec, paths
+
+
+def test_file_names(written):
+    _, paths = written
+    assert {p.name for p in paths.values()} == {
+        "Intermediate_HIP_learning_12.xlsx",
+        "Final_HIP_learning_12.xlsx",
+        "Graph_HIP_learning_12.xlsx",
+    }
+
+
+def test_intermediate_round_trip(written):
+    rec, paths = written
+    wb = load_workbook(paths["Intermediate"], read_only=True)
+    assert len(wb.sheetnames) == N
+    for ep in (1, N):
+        rows = list(wb[sheet_name(ep)].iter_rows(values_only=True))
+        assert rows[0] == INTERMEDIATE_HEADERS
+        steps = rec.steps[(rec.steps["episode"] == ep) & rec.steps["counted"]]
+        assert len(rows) - 1 == len(steps)
+        got = np.array(rows[1:], dtype=float)
+        want = steps[
+            [
+                "random",
+                "action",
+                "state_deg",
+                "next_state_deg",
+                "reward",
+                "epsilon",
+                "time_s",
+                "distance",
+            ]
+        ].to_numpy(dtype=float)
+        np.testing.assert_allclose(got, want, rtol=1e-12)
+        assert got[0, 2] == -45.0  # states as angles in degrees
+
+
+def test_final_layout_round_trip(written):
+    rec, paths = written
+    wb = load_workbook(paths["Final"], read_only=True)
+    assert len(wb.sheetnames) == N
+    ws = wb[sheet_name(N)]
+    rows = list(ws.iter_rows(values_only=True))
+    assert list(rows[0][:28]) == final_headers(21, 2)
+    assert rows[0][:7] == (
+        "Iterations",
+        "Mean Random",
+        "Total Reward",
+        "Total Time",
+        "Q(:,1)",
+        "Q(:,2)",
+        "C",
+    )
+    assert rows[0][27] == "Action 21"
+    ep = rec.episodes.iloc[-1]
+    assert rows[1][0] == ep["iterations"]
+    assert rows[1][1] == pytest.approx(ep["mean_random"])
+    assert rows[1][2] == pytest.approx(ep["total_reward"])
+    q = np.array([r[4:6] for r in rows[1:22]], dtype=float)
+    np.testing.assert_allclose(q, rec.q[-1])
+    np.testing.assert_allclose([r[6] for r in rows[1:22]], rec.q[-1].max(axis=1))
+    assert list(rows[1][7:28]) == np.argmax(rec.q[-1], axis=1).tolist()
+    # labels at A24, A27, A30 with their sequences in the row below (1-based rows)
+    assert (rows[23][0], rows[26][0], rows[29][0]) == (
+        "Start State :",
+        "Action Taken :",
+        "Next State :",
+    )
+    steps = rec.steps[rec.steps["episode"] == N]
+    assert [v for v in rows[24] if v is not None] == steps["state_deg"].tolist()
+    assert [v for v in rows[27] if v is not None] == steps.loc[steps["counted"], "action"].tolist()
+    assert [v for v in rows[30] if v is not None] == steps["next_state_deg"].tolist()
+
+
+def test_graph_round_trip(written):
+    rec, paths = written
+    wb = load_workbook(paths["Graph"], read_only=True)
+    assert len(wb.sheetnames) == 1
+    rows = list(wb.worksheets[0].iter_rows(values_only=True))
+    assert rows[0] == GRAPH_HEADERS
+    got = np.array(rows[1:], dtype=float)
+    want = rec.episodes[
+        ["episode", "iterations", "mean_random", "total_reward", "total_time_s"]
+    ].to_numpy(dtype=float)
+    np.testing.assert_allclose(got, want)
