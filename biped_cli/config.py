@@ -84,6 +84,11 @@ class TaskConfig:
         "reward = exp(-rate*distance); null reuses agent.alpha",
         "App. D (the code reuses learnRate)",
     )
+    goal_shift: tuple[int, int] | None = _f(
+        None,
+        "dynamic scenario: [episode, 1-based goal state] from that episode on (null: off)",
+        "issue 5 (the thesis's motivation for forgetting)",
+    )
     execution_start: tuple[int, int] = _f(
         (1, 18),
         "execution start index range, 1-based inclusive",
@@ -283,6 +288,13 @@ def validate(cfg: Config) -> Config:
         problems.append(f"task.stay_limit must be >= 1 or null, got {t.stay_limit}")
     if t.reward_rate is not None and t.reward_rate <= 0:
         problems.append(f"task.reward_rate must be > 0 or null, got {t.reward_rate}")
+    if t.goal_shift is not None:
+        ep, g = t.goal_shift
+        if ep < 1:
+            problems.append(f"task.goal_shift episode must be >= 1, got {ep}")
+        for name, j in cfg.joints.items():
+            if not 2 <= g <= j.states:
+                problems.append(f"task.goal_shift goal must be in 2..{j.states} for joint {name}")
     if not cfg.joints:
         problems.append("joints must name at least one joint")
     for name, j in cfg.joints.items():

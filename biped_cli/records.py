@@ -17,7 +17,7 @@ from biped_cli.envs.base import PHYSICS_COLUMNS
 
 STEP_COLUMNS = (
     "episode", "counted", "random", "action_index", "explored", "forced",
-    "state", "next_state", "reward", "epsilon", "dt_s",
+    "state", "next_state", "reward", "epsilon", "dt_s", "goal",
 )  # fmt: skip
 TIMING_COLUMNS = ("dt_s", "time_s", "total_time_s")
 STEPS_CSV, EPISODES_CSV, QTABLES_CSV = "steps.csv", "episodes.csv", "q_tables.csv"
@@ -29,7 +29,6 @@ class StepLog:
 
     grid_deg: np.ndarray
     actions: tuple[int, ...]
-    goal: int
     rows: list[tuple] = field(default_factory=list)
     extras: dict[int, dict] = field(default_factory=dict)
     q_tables: list[np.ndarray] = field(default_factory=list)
@@ -41,7 +40,7 @@ class StepLog:
         steps.insert(4, "action", np.asarray(self.actions)[steps["action_index"].to_numpy()])
         steps["state_deg"] = self.grid_deg[steps["state"].to_numpy()]
         steps["next_state_deg"] = self.grid_deg[steps["next_state"].to_numpy()]
-        steps["distance"] = self.goal - steps["state"]
+        steps["distance"] = steps["goal"] - steps["state"]
         steps["time_s"] = steps.groupby("episode")["dt_s"].cumsum()
         if self.extras:
             for col in PHYSICS_COLUMNS:
@@ -49,13 +48,13 @@ class StepLog:
         q = np.stack(self.q_tables) if self.q_tables else np.zeros((0, len(self.grid_deg), 1))
         return RunRecords(
             steps=steps,
-            episodes=summarize(steps, self.goal),
+            episodes=summarize(steps),
             q=q,
             grid_deg=np.asarray(self.grid_deg, dtype=float),
         )
 
 
-def summarize(steps: pd.DataFrame, goal: int) -> pd.DataFrame:
+def summarize(steps: pd.DataFrame) -> pd.DataFrame:
     """Per-episode figures of the Final/Graph workbooks, over counted steps (App. D)."""
     counted = steps[steps["counted"]]
     g = counted.groupby("episode")
@@ -66,7 +65,8 @@ def summarize(steps: pd.DataFrame, goal: int) -> pd.DataFrame:
     episodes["total_time_s"] = g["dt_s"].sum()
     first = steps.groupby("episode").first()
     episodes["start_state"] = first["state"]
-    episodes["reached_goal"] = steps.groupby("episode")["next_state"].max() == goal
+    at_goal = steps["next_state"] == steps["goal"]
+    episodes["reached_goal"] = at_goal.groupby(steps["episode"]).any()
     episodes = episodes.fillna({"iterations": 0, "total_reward": 0.0, "total_time_s": 0.0})
     episodes["iterations"] = episodes["iterations"].astype(int)
     return episodes.reset_index()

@@ -64,12 +64,15 @@ def learn(
 ) -> LearnResult:
     """Run ``episodes`` learning episodes from grid index 0; the Q table persists across them."""
     agent = _agent(env, config, rngs.agent)
-    log = StepLog(env.grid_deg, env.actions, env.goal)
+    log = StepLog(env.grid_deg, env.actions)
     successors: dict[int, int] = {}
     env.reset(seed=int(rngs.env.integers(2**31)))
     add = log.rows.append
+    shift = config.task.goal_shift
     for ep in range(1, episodes + 1):
         last = ep == episodes
+        if shift is not None and ep == shift[0]:
+            env.set_goal(shift[1] - 1)  # the dynamic scenario: old knowledge becomes outdated
         s, _ = env.reset(options={"start": 0})
         agent.begin_episode()
         elapsed = 0.0
@@ -79,7 +82,22 @@ def learn(
             a, explored = agent.select(s, r, last)
             s2, reward, done, _, info = env.step(a)
             if done:  # the goal transition: no update, not counted (App. D)
-                add((ep, False, r, a, explored, info["forced"], s, s2, reward, agent.epsilon, 0.0))
+                add(
+                    (
+                        ep,
+                        False,
+                        r,
+                        a,
+                        explored,
+                        info["forced"],
+                        s,
+                        s2,
+                        reward,
+                        agent.epsilon,
+                        0.0,
+                        env.goal,
+                    )
+                )
                 if len(info) > 2:
                     log.extras[len(log.rows) - 1] = info
                 successors[s] = s2
@@ -88,7 +106,22 @@ def learn(
             agent.decay()
             dt = clock() - t0
             elapsed += dt
-            add((ep, True, r, a, explored, info["forced"], s, s2, reward, agent.epsilon, dt))
+            add(
+                (
+                    ep,
+                    True,
+                    r,
+                    a,
+                    explored,
+                    info["forced"],
+                    s,
+                    s2,
+                    reward,
+                    agent.epsilon,
+                    dt,
+                    env.goal,
+                )
+            )
             if len(info) > 2:
                 log.extras[len(log.rows) - 1] = info
             if s2 != s and info["stable"]:
@@ -124,7 +157,7 @@ def execute(
     agent = _agent(env, config, rngs.agent)
     agent.load(table.q)
     lo, hi = config.task.execution_start
-    log = StepLog(env.grid_deg, env.actions, env.goal)
+    log = StepLog(env.grid_deg, env.actions)
     env.reset(seed=int(rngs.env.integers(2**31)))
     add = log.rows.append
     for ep in range(1, episodes + 1):
@@ -138,13 +171,28 @@ def execute(
             nxt = table.next_state[s]
             s2, reward, done, _, info = env.step(a) if nxt < 0 else env.step_to(nxt)
             if done:
-                add((ep, False, r, a, False, info["forced"], s, s2, reward, agent.epsilon, 0.0))
+                add(
+                    (
+                        ep,
+                        False,
+                        r,
+                        a,
+                        False,
+                        info["forced"],
+                        s,
+                        s2,
+                        reward,
+                        agent.epsilon,
+                        0.0,
+                        env.goal,
+                    )
+                )
                 if len(info) > 2:
                     log.extras[len(log.rows) - 1] = info
                 break
             agent.decay()
             dt = clock() - t0
-            add((ep, True, r, a, False, info["forced"], s, s2, reward, agent.epsilon, dt))
+            add((ep, True, r, a, False, info["forced"], s, s2, reward, agent.epsilon, dt, env.goal))
             if len(info) > 2:
                 log.extras[len(log.rows) - 1] = info
             s = s2

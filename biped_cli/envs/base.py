@@ -58,18 +58,24 @@ class JointEnv(gym.Env):
         super().__init__()
         self.grid_deg = np.asarray(grid_deg, dtype=float)
         self.n_states = len(self.grid_deg)
-        self.goal = self.n_states - 1
         self.actions = tuple(int(a) for a in actions)
         self.stay_limit = stay_limit
         self.reward_rate = float(reward_rate)
         self.observation_space = spaces.Discrete(self.n_states)
         self.action_space = spaces.Discrete(len(self.actions))
-        # reward depends only on the index before the move: precompute exp(-rate * distance)
+        self._state = 0
+        self._stays = 0
+        self.set_goal(self.n_states - 1)
+
+    def set_goal(self, goal: int) -> None:
+        """Move the goal to grid index ``goal`` (dynamic scenario; the thesis's is the last)."""
+        if not 1 <= goal < self.n_states:
+            raise ValueError(f"goal index {goal} must lie in 1..{self.n_states - 1}")
+        self.goal = int(goal)
+        # the reward depends only on the index before the move: precompute exp(-rate * distance)
         self._rewards = [
             math.exp(-self.reward_rate * (self.goal - s)) for s in range(self.n_states)
         ]
-        self._state = 0
-        self._stays = 0
 
     # -- backend hooks -------------------------------------------------------------------
     def _on_reset(self, start: int) -> None:
