@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test lint bench reproduce baseline clean
+.PHONY: run test lint bench configs clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -26,6 +26,10 @@ lint: $(STAMP)
 ## bench: print the speed figures quoted in the README
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench.py
+
+## configs: regenerate configs/thesis.yaml from the embedded defaults
+configs: $(STAMP)
+	$(BIN)/biped config > configs/thesis.yaml
 
 clean:
 	rm -rf $(VENV) build *.egg-info
