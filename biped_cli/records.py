@@ -33,6 +33,12 @@ class StepLog:
     extras: dict[int, dict] = field(default_factory=dict)
     q_tables: list[np.ndarray] = field(default_factory=list)
 
+    def add(self, row: tuple, info: dict) -> None:
+        """Append one transition; keep the backend's extra columns when it reports any."""
+        self.rows.append(row)
+        if len(info) > 2:  # more than the base env's "forced" and "stable"
+            self.extras[len(self.rows) - 1] = info
+
     def to_records(self) -> RunRecords:
         """Tables of steps, episodes and per-episode Q snapshots."""
         steps = pd.DataFrame(self.rows, columns=list(STEP_COLUMNS))

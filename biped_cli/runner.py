@@ -67,7 +67,6 @@ def learn(
     log = StepLog(env.grid_deg, env.actions)
     successors: dict[int, int] = {}
     env.reset(seed=int(rngs.env.integers(2**31)))
-    add = log.rows.append
     shift = config.task.goal_shift
     for ep in range(1, episodes + 1):
         last = ep == episodes
@@ -82,7 +81,7 @@ def learn(
             a, explored = agent.select(s, r, last)
             s2, reward, done, _, info = env.step(a)
             if done:  # the goal transition: no update, not counted (App. D)
-                add(
+                log.add(
                     (
                         ep,
                         False,
@@ -96,17 +95,16 @@ def learn(
                         agent.epsilon,
                         0.0,
                         env.goal,
-                    )
+                    ),
+                    info,
                 )
-                if len(info) > 2:
-                    log.extras[len(log.rows) - 1] = info
                 successors[s] = s2
                 break
             agent.update(s, a, reward, s2)
             agent.decay()
             dt = clock() - t0
             elapsed += dt
-            add(
+            log.add(
                 (
                     ep,
                     True,
@@ -120,10 +118,9 @@ def learn(
                     agent.epsilon,
                     dt,
                     env.goal,
-                )
+                ),
+                info,
             )
-            if len(info) > 2:
-                log.extras[len(log.rows) - 1] = info
             if s2 != s and info["stable"]:
                 successors[s] = s2
             s = s2
@@ -159,7 +156,6 @@ def execute(
     lo, hi = config.task.execution_start
     log = StepLog(env.grid_deg, env.actions)
     env.reset(seed=int(rngs.env.integers(2**31)))
-    add = log.rows.append
     for ep in range(1, episodes + 1):
         start = int(rngs.starts.integers(lo, hi + 1)) - 1
         s, _ = env.reset(options={"start": start})
@@ -171,7 +167,7 @@ def execute(
             nxt = table.next_state[s]
             s2, reward, done, _, info = env.step(a) if nxt < 0 else env.step_to(nxt)
             if done:
-                add(
+                log.add(
                     (
                         ep,
                         False,
@@ -185,16 +181,16 @@ def execute(
                         agent.epsilon,
                         0.0,
                         env.goal,
-                    )
+                    ),
+                    info,
                 )
-                if len(info) > 2:
-                    log.extras[len(log.rows) - 1] = info
                 break
             agent.decay()
             dt = clock() - t0
-            add((ep, True, r, a, False, info["forced"], s, s2, reward, agent.epsilon, dt, env.goal))
-            if len(info) > 2:
-                log.extras[len(log.rows) - 1] = info
+            log.add(
+                (ep, True, r, a, False, info["forced"], s, s2, reward, agent.epsilon, dt, env.goal),
+                info,
+            )
             s = s2
             if agent.exhausted:
                 break
