@@ -10,8 +10,10 @@ BACKENDS = ("grid", "pybullet")
 __all__ = ["BACKENDS", "GridJointEnv", "JointEnv", "Move", "grid_deg", "make_env"]
 
 
-def make_env(config, joint: str, fixed_deg: dict[str, float] | None = None) -> JointEnv:
-    """Build the environment of ``joint`` for ``config.run.backend``."""
+def make_env(
+    config, joint: str, fixed_deg: dict[str, float] | None = None, leg: str | None = None
+) -> JointEnv:
+    """Build the environment of ``joint`` on ``leg`` (default: the run's) for the backend."""
     j = config.joints[joint]
     if config.run.backend == "grid":
         return GridJointEnv(
@@ -22,4 +24,4 @@ def make_env(config, joint: str, fixed_deg: dict[str, float] | None = None) -> J
         )
     from biped_cli.envs.physics import PyBulletJointEnv  # imports pybullet only when asked
 
-    return PyBulletJointEnv(config, joint, fixed_deg=fixed_deg)
+    return PyBulletJointEnv(config, joint, fixed_deg=fixed_deg, leg=leg)

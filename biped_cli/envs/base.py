@@ -128,7 +128,7 @@ class JointEnv(gym.Env):
         return self._move(s, min(int(target), self.goal), False)
 
     def _move(self, s: int, target: int, forced: bool):
-        move = self._drive(s, target) if target != s else Move(s)
+        move = self._drive(s, target)  # a stay is a drive too: physics may still move the joint
         reached = move.reached if move.stable else s
         self._state = reached
         info = {"forced": forced, "stable": move.stable}

@@ -1,0 +1,71 @@
+"""Stability geometry against hand-checked values (pure numpy, no simulator)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from biped_cli.stability import (
+    center_of_pressure,
+    convex_hull,
+    is_stable,
+    sagittal_margin,
+    signed_distance,
+)
+
+SQUARE = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+
+
+def test_center_of_pressure_is_the_force_weighted_mean():
+    pts = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 2.0, 0.0]])
+    forces = np.array([1.0, 3.0, 0.0])
+    np.testing.assert_allclose(center_of_pressure(pts, forces), [0.75, 0.0])
+
+
+def test_center_of_pressure_without_load_is_none():
+    assert center_of_pressure(np.zeros((0, 3)), np.zeros(0)) is None
+    assert center_of_pressure(np.zeros((2, 3)), np.zeros(2)) is None
+
+
+def test_convex_hull_drops_interior_and_collinear_points_counter_clockwise():
+    pts = np.vstack([SQUARE, [[0.5, 0.5], [0.5, 0.0], [1.0, 1.0]]])
+    hull = convex_hull(pts)
+    assert len(hull) == 4
+    assert {tuple(p) for p in hull} == {tuple(p) for p in SQUARE}
+    x, y = hull[:, 0], hull[:, 1]
+    area2 = np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)
+    assert area2 == pytest.approx(2.0)  # positive: counter-clockwise
+
+
+@pytest.mark.parametrize(
+    ("point", "expected"),
+    [((0.5, 0.5), 0.5), ((0.9, 0.5), 0.1), ((2.0, 0.5), -1.0), ((1.0, 0.3), 0.0),
+     ((2.0, 2.0), -math.sqrt(2.0))],
+)
+def test_signed_distance_to_the_unit_square(point, expected):
+    assert signed_distance(point, SQUARE) == pytest.approx(expected)
+
+
+def test_degenerate_polygons_have_no_inside():
+    assert signed_distance((0.5, 0.0), np.array([[0.0, 0.0], [1.0, 0.0]])) == pytest.approx(0.0)
+    assert signed_distance((0.5, 1.0), np.array([[0.0, 0.0], [1.0, 0.0]])) == pytest.approx(-1.0)
+    assert signed_distance((3.0, 4.0), np.array([[0.0, 0.0]])) == pytest.approx(-5.0)
+    assert signed_distance((0.0, 0.0), np.zeros((0, 2))) == float("-inf")
+
+
+def test_sagittal_margin_uses_the_fore_aft_extent_only():
+    assert sagittal_margin((0.25, 7.0), SQUARE) == pytest.approx(0.25)
+    assert sagittal_margin((1.5, 0.5), SQUARE) == pytest.approx(-0.5)
+    assert sagittal_margin((0.5, 0.5), np.zeros((0, 2))) == float("-inf")
+
+
+@pytest.mark.parametrize(
+    ("margin", "tilt", "height", "stable"),
+    [(0.02, 1.0, 0.9, True), (0.005, 1.0, 0.9, False), (0.02, 16.0, 0.9, False),
+     (0.02, 1.0, 0.5, False), (float("-inf"), 0.0, 0.9, False), (0.02, -14.0, 0.9, True)],
+)
+def test_is_stable_needs_margin_upright_and_height(margin, tilt, height, stable):
+    kw = dict(min_margin_m=0.01, max_tilt_deg=15.0, min_height_m=0.75)
+    assert is_stable(margin, tilt, height, **kw) is stable
