@@ -1,0 +1,131 @@
+"""Vision settings: feature detection, matching, transform fitting, camera and scene.
+
+Numbers from the thesis carry their section; the rest were chosen by measurement with
+``benchmarks/bench_vision.py`` and ``tests/test_vision.py`` (see ``docs/vision.md``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+DETECTORS = ("sift", "orb", "surf")
+MATCH_MODES = ("ratio", "threshold")
+TRANSFORMS = ("affine", "similarity")
+
+
+def _f(default: Any, help: str, source: str = "our choice") -> Any:
+    """A dataclass field with help text and where its default comes from."""
+    return field(default=default, metadata={"help": help, "source": source})
+
+
+@dataclass(frozen=True)
+class VisionConfig:
+    """Vision section of the configuration (thesis ch. 5.2, 5.3, 6.4, 9.2)."""
+
+    detector: str = _f("orb", "feature detector/descriptor: orb, sift, or surf (needs a "
+                       "contrib build with cv2.xfeatures2d)", "measured, docs/vision.md; "
+                       "thesis 6.3.1 used SURF")
+    n_reference_points: int = _f(200, "strongest feature points kept in the reference image",
+                                 "thesis 9.2 Fig 9.8")
+    n_scene_points: int = _f(400, "strongest feature points kept per scene image or region",
+                             "thesis 9.2 Fig 9.9")
+    match_mode: str = _f("ratio", "putative matching: ratio (nearest/second-nearest test) or "
+                         "threshold (nearest neighbour under a distance, as thesis App. D)",
+                         "measured; thesis App. D uses both plain and 'Threshold'")
+    ratio_threshold: float = _f(0.85, "ratio test: keep a match if best < ratio * second best",
+                                "measured")
+    knn_candidates: int = _f(2, "putative matches kept per reference point: the k nearest "
+                             "scene points that pass the test (a soccer ball repeats its "
+                             "panels, so the nearest is often a twin of the right one)", "measured")
+    distance_threshold: float = _f(0.45, "threshold mode: max descriptor distance, as a fraction "
+                                   "of the descriptor's typical scale (SIFT 512, ORB 256 bits)",
+                                   "measured")
+    transform: str = _f("affine", "model fitted to the matches: affine (6 dof) or similarity "
+                        "(4 dof)", "thesis App. D estimateGeometricTransform 'affine'")
+    reprojection_px: float = _f(3.0, "inlier distance in reference pixels", "measured")
+    max_iterations: int = _f(1000, "MSAC samples drawn per region (thesis App. D: MSAC via "
+                             "estimateGeometricTransform)", "measured")
+    seed: int = _f(0, "seed of the MSAC sampling (same frame, same answer)", "our choice")
+    min_inliers: int = _f(7, "fewest inlier matches to accept a detection", "measured")
+    min_inlier_ratio: float = _f(0.15, "fewest inliers as a fraction of putative matches",
+                                 "measured")
+    max_anisotropy: float = _f(1.8, "verification: largest ratio of the transform's two scale "
+                               "factors (a sphere looks round from anywhere)", "measured")
+    min_ncc: float = _f(0.45, "verification: least normalized cross-correlation between the "
+                        "warped reference and the scene inside the ball", "measured")
+    reference_scales: tuple[float, ...] = _f((1.0, 0.6, 0.35), "reference pyramid: scales at "
+                                             "which reference features are extracted", "measured")
+    region_target_px: int = _f(160, "candidate regions are resized so the object is this wide",
+                               "measured")
+    region_max_candidates: int = _f(4, "most candidate regions examined per frame", "measured")
+    region_min_px: int = _f(10, "smallest candidate region side in the frame (px)", "measured")
+    region_contrast: float = _f(30.0, "local grey-level std that marks a textured candidate "
+                                "region", "measured")
+    full_frame_fallback: bool = _f(True, "also try the whole frame (thesis pipeline) when no "
+                                   "candidate region verifies", "thesis 6.4.1")
+    refine_outline: bool = _f(True, "refine the centre on the ball's round outline near the "
+                              "matched position (the ball may show another side than the "
+                              "reference)", "measured")
+    outline_search: float = _f(0.8, "outline search window half-size, in ball radii",
+                               "measured")
+    ball_radius_m: float = _f(0.11, "soccer-ball radius (size 5 ball)", "FIFA size 5; digest §7")
+    ball_default_xy: tuple[float, ...] = _f((1.5, 0.0), "default ball position, world x y (m)",
+                                            "thesis 10.2: one ball straight ahead")
+    image_width: int = _f(640, "camera image width (px)", "our choice")
+    image_height: int = _f(480, "camera image height (px)", "our choice")
+    fov_deg: float = _f(60.0, "camera vertical field of view (deg)", "our choice")
+    camera_height_m: float = _f(0.95, "default camera height when the URDF has no camera_link",
+                                "torso front, digest §2 segment heights")
+    camera_forward_m: float = _f(0.08, "default camera offset ahead of the robot origin (m)",
+                                 "torso front, digest §2 (torso 150 mm deep)")
+    camera_pitch_deg: float = _f(42.0, "default camera pitch below horizontal (deg): sees the "
+                                 "ground from 0.5 m to beyond 2.5 m", "our choice")
+    near_m: float = _f(0.05, "renderer near clipping plane (m)", "our choice")
+    far_m: float = _f(20.0, "renderer far clipping plane (m)", "our choice")
+    reference_px: int = _f(240, "side of the generated reference image (px)", "our choice")
+    scenario_grid_m: float = _f(0.25, "ball positions are rounded to this grid to name the "
+                                "lookup-store scenario", "thesis 9.3.1 (scenario = position)")
+
+    def validate(self) -> list[str]:
+        """Human-readable problems with these settings (empty when fine)."""
+        problems = []
+        choices = {"detector": DETECTORS, "match_mode": MATCH_MODES, "transform": TRANSFORMS}
+        for name, allowed in choices.items():
+            if getattr(self, name) not in allowed:
+                problems.append(f"vision.{name} is {getattr(self, name)!r}; use one of "
+                                f"{', '.join(allowed)}")
+        positive = ("n_reference_points", "n_scene_points", "reprojection_px", "max_iterations",
+                    "ball_radius_m", "image_width", "image_height", "region_target_px",
+                    "region_max_candidates", "region_min_px", "near_m", "scenario_grid_m",
+                    "reference_px", "knn_candidates", "distance_threshold", "outline_search")
+        problems += [f"vision.{n} must be > 0, got {getattr(self, n)}" for n in positive
+                     if not getattr(self, n) > 0]
+        if not 0.0 < self.ratio_threshold <= 1.0:
+            problems.append(f"vision.ratio_threshold must be in (0, 1], got {self.ratio_threshold}")
+        if not 0.0 <= self.min_inlier_ratio <= 1.0:
+            problems.append(f"vision.min_inlier_ratio must be in [0, 1], got "
+                            f"{self.min_inlier_ratio}")
+        if self.min_inliers < 3:
+            problems.append(f"vision.min_inliers must be >= 3 (an affine needs 3), got "
+                            f"{self.min_inliers}")
+        if self.max_anisotropy < 1.0:
+            problems.append(f"vision.max_anisotropy must be >= 1, got {self.max_anisotropy}")
+        if not -1.0 <= self.min_ncc <= 1.0:
+            problems.append(f"vision.min_ncc must be in [-1, 1], got {self.min_ncc}")
+        if not self.reference_scales or any(not 0 < s <= 4 for s in self.reference_scales):
+            problems.append(f"vision.reference_scales must be non-empty, each in (0, 4], got "
+                            f"{self.reference_scales}")
+        if len(self.ball_default_xy) != 2:
+            problems.append(f"vision.ball_default_xy needs 2 numbers (x y), got "
+                            f"{self.ball_default_xy}")
+        if not 1.0 <= self.fov_deg <= 170.0:
+            problems.append(f"vision.fov_deg must be in [1, 170], got {self.fov_deg}")
+        if not -89.0 <= self.camera_pitch_deg <= 89.0:
+            problems.append(f"vision.camera_pitch_deg must be in [-89, 89], got "
+                            f"{self.camera_pitch_deg}")
+        if self.far_m <= self.near_m:
+            problems.append(f"vision.far_m ({self.far_m}) must exceed near_m ({self.near_m})")
+        if self.camera_height_m <= 0:
+            problems.append(f"vision.camera_height_m must be > 0, got {self.camera_height_m}")
+        return problems

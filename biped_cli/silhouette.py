@@ -1,0 +1,92 @@
+"""Refine a ball's image centre from its round outline, near a feature-matching estimate.
+
+Feature matching maps the reference (a frontal view of the ball) onto the panels it recognises.
+When the ball shows another side, those panels are off-centre, and so is the mapped centre; the
+panel scale, though, is right. The outline of a sphere is a circle from any side, so the centre
+is taken where a circle of about that radius lies on the strongest radial grey-level edges,
+searched in a window around the estimate.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+_WORK_RADIUS_PX = 20.0  # the search runs on a copy scaled so the ball is this big
+_ANGLES = np.linspace(0.0, 2.0 * np.pi, 48, endpoint=False, dtype=np.float32)
+_COS, _SIN = np.cos(_ANGLES), np.sin(_ANGLES)
+
+
+def _outline_shape(elongation: float, radial_dir) -> tuple[np.ndarray, np.ndarray]:
+    """Unit-radius outline points (A, 2) and their unit normals (A, 2): an ellipse stretched
+    by elongation along radial_dir (a sphere off the optical axis images as such)."""
+    er = np.asarray(radial_dir, np.float32)
+    et = np.array([-er[1], er[0]], np.float32)
+    pts = elongation * _COS[:, None] * er + _SIN[:, None] * et
+    nrm = _COS[:, None] / elongation * er + _SIN[:, None] * et
+    return pts.astype(np.float32), (nrm / np.linalg.norm(nrm, axis=1, keepdims=True)).astype(
+        np.float32)
+
+
+def _scores(gx, gy, centres: np.ndarray, radii: np.ndarray, shape) -> np.ndarray:
+    """Edge score of outlines, (C centres) x (K radii) -> (C, K): mean |gradient . normal| on
+    the outline minus mean gradient on a ring just outside it, where the quiet ground is."""
+    pts, nrm = shape
+    c = centres.astype(np.float32)[:, None, None, :]
+    r = radii.astype(np.float32)[None, :, None, None]
+    out = []
+    for ring in (1.0, 1.2):
+        p = (c + ring * r * pts).reshape(-1, len(pts), 2)
+        mx, my = np.ascontiguousarray(p[..., 0]), np.ascontiguousarray(p[..., 1])
+        sx = cv2.remap(gx, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
+        sy = cv2.remap(gy, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
+        out.append(np.abs(sx * nrm[:, 0] + sy * nrm[:, 1]) if ring == 1.0 else np.hypot(sx, sy))
+    return (out[0].mean(axis=1) - out[1].mean(axis=1)).reshape(len(centres), len(radii))
+
+
+def refine_centre(gray: np.ndarray, centre_px, radius_px: float, search: float = 0.8,
+                  focal_px: float | None = None, min_contrast: float = 2.0,
+                  radius_range: tuple[float, float] = (0.84, 1.16)):
+    """Centre (u, v) and radius (px, across the line of sight) of the ball outline near an
+    estimate, or None.
+
+    search is the window half-size in radii; radius_range bounds the radius, as multiples of
+    radius_px. With focal_px (and the principal point at the
+    image centre) the outline is the ellipse a sphere makes off the optical axis, else a
+    circle. None when no outline stands out (edge strength under min_contrast times the
+    window's median gradient).
+    """
+    h, w = gray.shape
+    off = np.array([centre_px[0] - w / 2.0, centre_px[1] - h / 2.0])
+    rho = float(np.hypot(*off))
+    if focal_px and rho > 1e-6:
+        shape = _outline_shape(float(np.hypot(rho, focal_px) / focal_px), off / rho)
+    else:
+        shape = _outline_shape(1.0, (1.0, 0.0))
+    s = _WORK_RADIUS_PX / max(radius_px, 1.0)
+    half = (1.0 + search) * radius_px * 1.25 + 3
+    x0, y0 = int(max(0, centre_px[0] - half)), int(max(0, centre_px[1] - half))
+    x1, y1 = int(min(w, centre_px[0] + half + 1)), int(min(h, centre_px[1] + half + 1))
+    if x1 - x0 < 8 or y1 - y0 < 8:
+        return None
+    crop = cv2.resize(gray[y0:y1, x0:x1], None, fx=s, fy=s,
+                      interpolation=cv2.INTER_LINEAR if s > 1 else cv2.INTER_AREA)
+    crop = cv2.GaussianBlur(crop.astype(np.float32), (0, 0), 1.0)
+    gx, gy = cv2.Sobel(crop, cv2.CV_32F, 1, 0), cv2.Sobel(crop, cv2.CV_32F, 0, 1)
+    c0 = np.array([(centre_px[0] - x0) * s, (centre_px[1] - y0) * s])
+    best_c, best_r, best = c0, _WORK_RADIUS_PX, -1.0
+    # Coarse-to-fine grid search over centre and radius (working pixels).
+    lo, hi = radius_range
+    coarse = tuple(np.geomspace(lo, hi, max(3, int(np.ceil(np.log(hi / lo) / 0.08)) + 1)))
+    for step, span, rel in ((3.0, search * _WORK_RADIUS_PX * hi, coarse),
+                            (1.0, 3.0, (0.95, 1.0, 1.05)), (0.35, 1.0, (0.98, 1.0, 1.02))):
+        radii = best_r * np.asarray(rel)
+        offs = np.arange(-span, span + 1e-9, step)
+        grid = np.stack(np.meshgrid(offs, offs), -1).reshape(-1, 2) + best_c
+        sc = _scores(gx, gy, grid, radii, shape)
+        i, k = np.unravel_index(np.argmax(sc), sc.shape)
+        best_c, best_r, best = grid[i], float(radii[k]), float(sc[i, k])
+    background = float(np.median(np.hypot(gx, gy)))
+    if best < min_contrast * max(background, 1.0):
+        return None
+    return (float(best_c[0] / s + x0), float(best_c[1] / s + y0)), best_r / s

@@ -1,0 +1,62 @@
+"""The detection figures (thesis Figs 9.8-9.11) are drawn from a Detection into PNG files."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import pytest
+
+from biped_cli import drawing, scene, vision
+from biped_cli.config_vision import VisionConfig
+from biped_cli.detection_run import load_reference
+
+CFG = VisionConfig()
+
+
+@pytest.fixture(scope="module")
+def detected():
+    with scene.SceneRenderer(CFG, scene.default_camera(CFG)) as r:
+        shot = r.render((1.4, 0.2), 120.0)
+    reference = load_reference(CFG)
+    ref = vision.prepare_reference(reference, CFG)
+    det = vision.detect(ref, shot.bgr, CFG)
+    assert det is not None
+    return reference, ref, shot.bgr, det
+
+
+def test_draw_all_writes_the_four_figures(detected, tmp_path):
+    reference, ref, frame, det = detected
+    files = drawing.draw_all(reference, frame, det, ref.keypoints[:ref.n_strongest],
+                             vision.strongest_points(frame, CFG), CFG.n_reference_points,
+                             CFG.n_scene_points, tmp_path)
+    assert set(files) == {"reference_points", "scene_points", "matches", "detected"}
+    for path in files.values():
+        assert cv2.imread(str(path)) is not None
+    matches = cv2.imread(str(files["matches"]))
+    # Two montages (reference | scene) stacked, each under a title band.
+    assert matches.shape[1] == reference.shape[1] + frame.shape[1]
+    assert matches.shape[0] == 2 * (frame.shape[0] + 26)
+
+
+def test_without_a_detection_only_the_point_figures_are_drawn(detected, tmp_path):
+    reference, ref, frame, _ = detected
+    files = drawing.draw_all(reference, frame, None, ref.keypoints, np.zeros((0, 4)), 200, 400,
+                             tmp_path)
+    assert set(files) == {"reference_points", "scene_points"}
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(p.name for p in files.values())
+
+
+def test_detected_outline_is_drawn_where_the_ball_is(detected, tmp_path):
+    _, _, frame, det = detected
+    img = cv2.imread(str(drawing.draw_detected(frame, det, tmp_path / "d.png")))
+    colour = img[26:, frame.shape[1] + 6:]  # the colour panel, below its title band
+    x, y = (int(round(v)) for v in det.polygon_px[0])
+    patch = colour[max(y - 2, 0):y + 3, max(x - 2, 0):x + 3].reshape(-1, 3)
+    assert any((p == drawing.YELLOW).all() for p in patch)
+
+
+def test_strongest_points_keeps_at_most_n(detected):
+    _, _, frame, _ = detected
+    pts = vision.strongest_points(frame, CFG)
+    assert 0 < len(pts) <= CFG.n_scene_points
+    assert (np.diff(pts[:, 3]) <= 0).all()  # strongest first
