@@ -31,5 +31,13 @@ bench: $(STAMP)
 configs: $(STAMP)
 	$(BIN)/biped config > configs/thesis.yaml
 
+## reproduce: run the thesis's experiment grid and the forgetting study, then the report
+reproduce: $(STAMP)
+	$(BIN)/biped reproduce
+
+## baseline: regenerate the CI regression baseline (tests/baseline.json) on purpose
+baseline: $(STAMP)
+	$(BIN)/python -m biped_cli.regression tests/baseline.json
+
 clean:
 	rm -rf $(VENV) build *.egg-info

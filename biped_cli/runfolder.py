@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import platform
 import subprocess
 from datetime import datetime, timezone
@@ -44,7 +45,7 @@ def ensure_writable(results: Path) -> Path:
     results = Path(results)
     try:
         results.mkdir(parents=True, exist_ok=True)
-        probe = results / ".biped-write-probe"
+        probe = results / f".biped-write-probe-{os.getpid()}"  # one per process: parallel runs
         probe.write_text("")
         probe.unlink()
     except OSError as exc:
