@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import json
 import shlex
+from dataclasses import replace
 import sys
 from contextlib import contextmanager
 from pathlib import Path
@@ -14,7 +16,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from biped_cli import __version__
 from biped_cli.config import dump_yaml, resolve
-from biped_cli.errors import BipedError
+from biped_cli.errors import BipedError, ConfigError
 
 app = typer.Typer(
     name="biped",
@@ -25,7 +27,7 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 err = Console(stderr=True)
-out = Console()
+out = Console(soft_wrap=True)
 
 # -- shared options --------------------------------------------------------------------
 Joint = Annotated[
@@ -121,39 +123,54 @@ def _progress(total: int, label: str, quiet: bool):
             bar.stop()
 
 
-def _run_phase(
-    phase: str,
-    joint: str,
-    strides: int,
-    seed,
-    config: Path | None,
-    results: Path,
-    store: Path | None,
-    backend,
-    scenario,
-    quiet: bool,
-    table_strides=None,
-) -> None:
-    from biped_cli.experiment import RunRequest, run
+Ball = Annotated[
+    tuple[float, float] | None,
+    typer.Option(metavar="X Y", help="Ball position on the ground, world metres "
+                 "[config vision.ball_default_xy, default 1.5 0].", show_default=False),
+]
+Rotation = Annotated[float, typer.Option(help="In-plane rotation of the ball (deg).")]
+TableStrides = Annotated[
+    int | None,
+    typer.Option(min=1, metavar="N", help="Use the table learned with N strides "
+                 "[default: the newest].", show_default=False),
+]
+SCENARIO_HELP = " 'auto' detects the ball with the torso camera and keys the tables by its position."
 
-    cfg = _config(config, seed=seed, backend=backend, scenario=scenario)
-    req = RunRequest(
-        joint=joint,
-        phase=phase,
-        strides=strides,
-        results=results,
-        store=store or results / "lookup.sqlite",
-        command=_command_line(),
-        table_strides=table_strides,
-    )
-    with _progress(strides, f"{joint} {phase}", quiet) as progress:
-        outcome = run(cfg, req, progress, config_path=str(config) if config else None)
-    if not quiet:
+
+def _run_phase(phase: str, joint: str, strides: int, quiet: bool, config: Path | None,
+               results: Path, store: Path | None, ball=None, rotation: float = 0.0,
+               table_strides: int | None = None, **run) -> None:
+    from biped_cli.experiment import RunRequest
+    from biped_cli.scenario import run_in_scenario
+
+    cfg = _config(config, **run)
+    req = RunRequest(joint=joint, phase=phase, strides=strides, results=results,
+                     store=store or results / "lookup.sqlite", command=_command_line(),
+                     table_strides=table_strides)
+    total = strides * (2 * len(cfg.joints) if joint == "all" else 1)
+    with _progress(total, f"{joint} {phase}", quiet) as progress:
+        seen, outcomes = run_in_scenario(cfg, req, progress, str(config) if config else None,
+                                         ball, rotation)
+    if quiet:
+        return
+    if seen is not None:
+        loc = seen.summary["localization"] or {}
+        xyz = loc.get("world_xyz_m") or [float("nan")] * 2
+        out.print(f"ball at x={xyz[0]:.2f} y={xyz[1]:.2f} m -> scenario {seen.scenario}"
+                  + (" (new: learned from scratch)" if len(outcomes) > 1 else ""))
+    for outcome in outcomes:
+        if joint == "all":
+            parts = json.loads((outcome.folder / "run.json").read_text())["parts"]
+            for name, p in parts.items():
+                out.print(f"{name}: iterations first {p['first_iterations']}, min "
+                          f"{p['min_iterations']}, max {p['max_iterations']}; goal at "
+                          f"{p['goal_angle_deg']:.1f} deg")
+            out.print(f"wrote {outcome.folder}")
+            continue
         h = outcome.records.episodes["iterations"]
-        out.print(
-            f"{joint} {phase}: {strides} episodes, iterations first {h.iloc[0]}, "
-            f"min {h.min()}, max {h.max()}; {outcome.timings_s['run_s']:.2f} s"
-        )
+        info = outcome.folder.name.split("-")[1]
+        out.print(f"{joint} {info}: {len(h)} episodes, iterations first {h.iloc[0]}, "
+                  f"min {h.min()}, max {h.max()}; {outcome.timings_s['run_s']:.2f} s")
         out.print(f"wrote {outcome.folder}")
 
 
@@ -166,11 +183,15 @@ def learn(
     results: Results = Path("results"),
     store: Store = None,
     backend: Backend = None,
-    scenario: Scenario = None,
+    scenario: Annotated[str | None, typer.Option(help=Scenario.__metadata__[0].help + SCENARIO_HELP,
+                                                 show_default=False)] = None,
+    ball: Ball = None,
+    rotation: Rotation = 0.0,
     quiet: Quiet = False,
 ) -> None:
     """Learning phase: Q-learning from the first grid state, then store the lookup table."""
-    _run_phase("learning", joint, strides, seed, config, results, store, backend, scenario, quiet)
+    _run_phase("learning", joint, strides, quiet, config, results, store, ball, rotation,
+               seed=seed, backend=backend, scenario=scenario)
 
 
 @app.command()
@@ -182,32 +203,69 @@ def execute(
     results: Results = Path("results"),
     store: Store = None,
     backend: Backend = None,
-    scenario: Scenario = None,
-    table_strides: Annotated[
-        int | None,
-        typer.Option(
-            min=1,
-            metavar="N",
-            help="Use the table learned with N strides [default: the newest].",
-            show_default=False,
-        ),
-    ] = None,
+    scenario: Annotated[str | None, typer.Option(help=Scenario.__metadata__[0].help + SCENARIO_HELP
+                                                 + " A new scenario is learned first.",
+                                                 show_default=False)] = None,
+    ball: Ball = None,
+    rotation: Rotation = 0.0,
+    table_strides: TableStrides = None,
     quiet: Quiet = False,
 ) -> None:
     """Execution phase: follow the stored table from random start states (thesis 9.3.3)."""
-    _run_phase(
-        "execution",
-        joint,
-        strides,
-        seed,
-        config,
-        results,
-        store,
-        backend,
-        scenario,
-        quiet,
-        table_strides,
-    )
+    _run_phase("execution", joint, strides, quiet, config, results, store, ball, rotation,
+               table_strides, seed=seed, backend=backend, scenario=scenario)
+
+
+@app.command()
+def detect(
+    ball: Ball = None,
+    rotation: Rotation = 0.0,
+    scene: Annotated[Path | None, typer.Option(metavar="PHOTO", help="Your own scene image "
+                     "instead of a rendered one.", show_default=False)] = None,
+    reference: Annotated[Path | None, typer.Option(metavar="BALL", help="Reference image of "
+                         "the ball [default: the shipped rendered one].", show_default=False)] = None,
+    detector: Annotated[str | None, typer.Option(help="orb, sift, or surf where the installed "
+                        "OpenCV has it [config vision.detector].", show_default=False)] = None,
+    camera_height: Annotated[float | None, typer.Option(metavar="M", help="Camera height above "
+                             "the ground (m), for metres from a photo.", show_default=False)] = None,
+    camera_pitch: Annotated[float | None, typer.Option(metavar="DEG", help="Camera pitch below "
+                            "the horizon (deg), for metres from a photo.", show_default=False)] = None,
+    config: ConfigFile = None,
+    results: Results = Path("results"),
+    quiet: Quiet = False,
+) -> None:
+    """Find the soccer ball in the torso camera's view (or a photo) by feature matching."""
+    from biped_cli.detection_run import run_detection
+    from biped_cli.runfolder import ensure_writable
+    from biped_cli.scenario import detection_folder
+
+    cfg = _config(config)
+    vision_cfg = cfg.vision if detector is None else replace(cfg.vision, detector=detector)
+    problems = vision_cfg.validate()
+    if problems:
+        raise ConfigError(problems[0])
+    camera = {k: v for k, v in (("height_m", camera_height), ("pitch_deg", camera_pitch))
+              if v is not None}
+    ensure_writable(results)
+    xy = tuple(vision_cfg.ball_default_xy if ball is None else ball)
+    folder = (results / f"detect-{scene.stem}" if scene is not None
+              else detection_folder(results, xy, rotation))
+    summary = run_detection(vision_cfg, ball_xy=xy, rotation_deg=rotation, out_dir=folder,
+                            scene_path=scene, reference_path=reference,
+                            camera_params=camera or None)
+    if quiet:
+        return
+    det, loc = summary["detection"], summary["localization"] or {}
+    u, v = det["centre_px"]
+    out.print(f"ball found by {det['detector']}: {det['n_reference_keypoints']} reference / "
+              f"{det['n_scene_keypoints']} scene keypoints, {det['n_matches']} matches, "
+              f"{det['n_inliers']} inliers, {summary['time_ms']:.1f} ms")
+    out.print(f"centre at pixel ({u:.1f}, {v:.1f})")
+    if loc.get("world_xyz_m"):
+        x, y, _ = loc["world_xyz_m"]
+        out.print(f"world position x={x:.3f} y={y:.3f} m ({loc['method']}), "
+                  f"distance {loc['distance_m']:.3f} m; scenario {summary['scenario']}")
+    out.print(f"wrote {folder}")
 
 
 @app.command("config")
@@ -254,3 +312,115 @@ def main(argv: list[str] | None = None) -> int:
     if argv is None:
         sys.exit(code or 0)
     return int(code or 0)
+
+
+# -- reproduce / report (issue 5) -------------------------------------------------------
+ReportOut = Annotated[
+    Path | None,
+    typer.Option(
+        "--out", metavar="DIR", help="Report folder (default: RESULTS/report).", show_default=False
+    ),
+]
+
+
+@contextmanager
+def _runs_progress(quiet: bool):
+    """A rich progress bar counting finished runs of a sweep (stderr)."""
+    if quiet:
+        yield None
+        return
+    bar = Progress(
+        TextColumn("[bold]runs"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=err,
+        transient=True,
+    )
+    task = bar.add_task("runs", total=None)
+
+    def update(done: int, total: int) -> None:
+        if not bar.live.is_started:
+            bar.start()
+        bar.update(task, completed=done, total=total)
+
+    try:
+        yield update
+    finally:
+        if bar.live.is_started:
+            bar.stop()
+
+
+@app.command()
+def reproduce(
+    seeds: Annotated[
+        int, typer.Option(min=1, metavar="K", help="Seeds of the thesis grid (run.seed, +1, ...).")
+    ] = 1,
+    forgetting_seeds: Annotated[
+        int, typer.Option(min=1, metavar="K", help="Seeds per cell of the forgetting study.")
+    ] = 30,
+    study: Annotated[
+        str, typer.Option(help="all, thesis (the chapter-9 grid) or forgetting (issue 5).")
+    ] = "all",
+    backend: Backend = None,
+    config: ConfigFile = None,
+    results: Results = Path("results"),
+    jobs: Annotated[
+        int | None,
+        typer.Option(
+            min=1, metavar="N", help="Parallel workers (default: all cores).", show_default=False
+        ),
+    ] = None,
+    engine: Annotated[
+        str,
+        typer.Option(help="loky (this machine) or ray (a Ray cluster; needs the cluster extra)."),
+    ] = "loky",
+    workbooks: Annotated[
+        str, typer.Option(help="Write the three workbooks for all seeds, the first, or none.")
+    ] = "first",
+    report: Annotated[bool, typer.Option(help="Write the report when the runs are done.")] = True,
+    report_dir: ReportOut = None,
+    quiet: Quiet = False,
+) -> None:
+    """Run the thesis's grid (3 joints x 6 stride counts x learning, execution) and the report."""
+    from biped_cli.sweep import SweepOptions
+    from biped_cli.sweep import reproduce as run_sweep
+
+    cfg = _config(config, backend=backend)
+    opts = SweepOptions(
+        results=results,
+        seeds=seeds,
+        forgetting_seeds=forgetting_seeds,
+        study=study,
+        jobs=jobs,
+        engine=engine,
+        workbooks=workbooks,
+        command=_command_line(),
+    )
+    where = report_dir or results / "report"
+    with _runs_progress(quiet) as progress:
+        summary = run_sweep(cfg, opts, progress, where if report else None)
+    if not quiet:
+        out.print(f"{summary.total} runs: {summary.ran} ran, {summary.skipped} already complete")
+        if report:
+            out.print(f"wrote {where}")
+
+
+@app.command("report")
+def report_cmd(
+    results: Results = Path("results"),
+    report_dir: ReportOut = None,
+    config: ConfigFile = None,
+    backend: Backend = None,
+    quiet: Quiet = False,
+) -> None:
+    """Write figures, tables and the comparison with the thesis from saved run folders."""
+    from biped_cli.report import build_report
+
+    outcome = build_report(results, report_dir, _config(config, backend=backend))
+    if not quiet:
+        out.print(
+            f"{outcome.runs} runs, {outcome.seeds} seed(s): {outcome.holds} of "
+            f"{outcome.compared} thesis values hold; {outcome.figures} figures"
+        )
+        out.print(f"wrote {outcome.out}")

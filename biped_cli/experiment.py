@@ -39,6 +39,7 @@ class RunRequest:
     command: str = ""
     workbooks: bool = True
     table_strides: int | None = None
+    provenance: dict | None = None  # e.g. the detection that named the scenario
 
 
 @dataclass(frozen=True)
@@ -53,16 +54,18 @@ class RunOutcome:
 def check_request(config: Config, req: RunRequest) -> None:
     """Refuse an unknown joint or phase and a stride count below 1 with one line."""
     if req.joint not in config.joints:
-        raise BipedError(f"unknown joint {req.joint!r}; choose one of {', '.join(config.joints)}")
+        raise BipedError(
+            f"unknown joint {req.joint!r}; choose one of {', '.join(config.joints)} or all"
+        )
     if req.phase not in PHASES:
         raise BipedError(f"unknown phase {req.phase!r}; choose learning or execution")
     if req.strides < 1:
         raise BipedError(f"strides must be a positive whole number, got {req.strides}")
 
 
-def store_key(config: Config, joint: str) -> Key:
-    """The lookup-store key of ``joint`` under ``config``."""
-    return Key(config.run.scenario, joint, config.run.leg, config.fingerprint(joint))
+def store_key(config: Config, joint: str, leg: str | None = None) -> Key:
+    """The lookup-store key of ``joint`` on ``leg`` (default: the run's) under ``config``."""
+    return Key(config.run.scenario, joint, leg or config.run.leg, config.fingerprint(joint))
 
 
 def learn_command(config: Config, req: RunRequest, config_path: str | None = None) -> str:
@@ -81,6 +84,55 @@ def learn_command(config: Config, req: RunRequest, config_path: str | None = Non
     return " ".join(parts)
 
 
+def find_table(config: Config, req: RunRequest, joint: str, leg: str | None = None,
+               config_path: str | None = None):
+    """(metadata, table) an execution run follows; a StoreError naming `biped learn` if none."""
+    found = LookupStore(req.store).find(store_key(config, joint, leg), req.table_strides)
+    if found is None:
+        side = f" ({leg} leg)" if leg and leg != config.run.leg else ""
+        raise StoreError(
+            f"no stored {joint}{side} table for scenario {config.run.scenario!r} and this "
+            f"configuration in {req.store}; run `{learn_command(config, req, config_path)}` first"
+        )
+    return found
+
+
+def simulate(config: Config, joint: str, phase: str, strides: int, table=None,
+             progress: Progress | None = None, leg: str | None = None,
+             fixed_deg: dict[str, float] | None = None):
+    """Learn (``table`` None) or execute ``table`` for ``joint``: (records, table, seconds)."""
+    leg = leg or config.run.leg
+    env = make_env(config, joint, fixed_deg=fixed_deg, leg=leg)
+    rngs = Rngs.from_seed(config.run.seed, f"{leg}/{joint}/{phase}")
+    t0 = time.perf_counter()
+    try:
+        if table is None:
+            result = learn(env, config, strides, rngs, progress)
+            records, table = result.records, result.table
+        else:
+            records = execute(env, config, table, strides, rngs, progress)
+    finally:
+        env.close()
+    return records, table, time.perf_counter() - t0
+
+
+def write_outputs(folder: Path, records: RunRecords, config: Config, joint: str, phase: str,
+                  strides: int, workbooks: bool = True) -> dict[str, float]:
+    """Records, and optionally the three workbooks and plots, into ``folder``; timings."""
+    timings: dict[str, float] = {}
+    t0 = time.perf_counter()
+    records.save(folder)
+    timings["records_s"] = time.perf_counter() - t0
+    if workbooks:
+        t0 = time.perf_counter()
+        write_all(records, folder, joint, phase, strides, config.task.actions)
+        timings["workbooks_s"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        write_plots(records, folder, f"{joint.upper()} {phase}, {strides} strides")
+        timings["plots_s"] = time.perf_counter() - t0
+    return timings
+
+
 def run(
     config: Config,
     req: RunRequest,
@@ -88,45 +140,21 @@ def run(
     config_path: str | None = None,
 ) -> RunOutcome:
     """Run one phase for one joint and write its folder; the learning phase stores its table."""
+    if req.joint == "all":
+        from biped_cli.hierarchy import run_all  # hip, knee, ankle of both legs (thesis 9.3)
+
+        return run_all(config, req, progress, config_path)
     check_request(config, req)
     store = LookupStore(req.store)
-    key = store_key(config, req.joint)
-    found = None
-    if req.phase == "execution":
-        found = store.find(key, req.table_strides)
-        if found is None:
-            raise StoreError(
-                f"no stored {req.joint} table for scenario {config.run.scenario!r} and this "
-                f"configuration in {req.store}; run `{learn_command(config, req, config_path)}` first"
-            )
+    found = find_table(config, req, req.joint, None, config_path) if req.phase == "execution" else None
     results = ensure_writable(req.results)
     started = now()
-    timings: dict[str, float] = {}
-    env = make_env(config, req.joint)
-    rngs = Rngs.from_seed(config.run.seed, f"{config.run.leg}/{req.joint}/{req.phase}")
-    t0 = time.perf_counter()
-    try:
-        if found is None:
-            result = learn(env, config, req.strides, rngs, progress)
-            records, table = result.records, result.table
-        else:
-            meta, table = found
-            records = execute(env, config, table, req.strides, rngs, progress)
-    finally:
-        env.close()
-    timings["run_s"] = time.perf_counter() - t0
+    records, table, run_s = simulate(config, req.joint, req.phase, req.strides,
+                                     None if found is None else found[1], progress)
     folder = results / run_name(config, req.joint, req.phase, req.strides)
     with atomic_dir(folder) as tmp:
-        t0 = time.perf_counter()
-        records.save(tmp)
-        timings["records_s"] = time.perf_counter() - t0
-        if req.workbooks:
-            t0 = time.perf_counter()
-            write_all(records, tmp, req.joint, req.phase, req.strides, config.task.actions)
-            timings["workbooks_s"] = time.perf_counter() - t0
-            t0 = time.perf_counter()
-            write_plots(records, tmp, f"{req.joint.upper()} {req.phase}, {req.strides} strides")
-            timings["plots_s"] = time.perf_counter() - t0
+        timings = {"run_s": run_s, **write_outputs(tmp, records, config, req.joint, req.phase,
+                                                   req.strides, req.workbooks)}
         info = {
             "status": "complete",
             "joint": req.joint,
@@ -143,10 +171,18 @@ def run(
             "timings_s": timings,
             "summary": headline(records),
         }
+        if req.provenance:
+            info["provenance"] = req.provenance
         write_metadata(tmp, config, req.command, info)
         if req.phase == "learning":
-            store.save(key, req.strides, table, config.run.seed, str(folder))
+            store.save(store_key(config, req.joint), req.strides, table, config.run.seed,
+                       str(folder))
     return RunOutcome(folder, records, timings)
+
+
+def has_table(config: Config, req: RunRequest) -> bool:
+    """Whether the store holds the table an execution run of ``req`` would follow."""
+    return LookupStore(req.store).find(store_key(config, req.joint), req.table_strides) is not None
 
 
 def headline(records: RunRecords) -> dict:

@@ -1,0 +1,71 @@
+"""The thesis bands on the PyBullet backend over many seeds, beside the grid replica.
+
+    python benchmarks/physics_bands.py [--seeds 10] [--strides 200] [--jobs 2]
+
+For each joint and seed: learn then execute on physics, and the same on the grid. Prints the
+episode-1 median, the mean over episodes 11..N, the execution range, the falls, the largest
+gap between measured and commanded angle, and whether the physics records equal the grid's
+(same states, actions and iteration counts).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+from joblib import Parallel, delayed
+
+from biped_cli.config import resolve
+from biped_cli.experiment import simulate
+
+
+def one(joint: str, seed: int, strides: int) -> dict:
+    """Both backends for one joint and seed."""
+    out = {"joint": joint, "seed": seed}
+    for backend in ("pybullet", "grid"):
+        cfg = resolve(None, {"run": {"backend": backend, "seed": seed}})
+        t0 = time.perf_counter()
+        rec, table, _ = simulate(cfg, joint, "learning", strides)
+        ex, _, _ = simulate(cfg, joint, "execution", strides, table)
+        out[backend] = {
+            "first": int(rec.episodes["iterations"].iloc[0]),
+            "later": float(rec.episodes["iterations"].iloc[10:].mean()),
+            "exec": (int(ex.episodes["iterations"].min()), int(ex.episodes["iterations"].max())),
+            "seconds": time.perf_counter() - t0,
+            "key": rec.steps[["episode", "state", "next_state", "action"]].to_numpy(),
+        }
+        if backend == "pybullet":
+            steps = rec.steps
+            out["falls"] = int((~steps["stable"].astype(bool)).sum())
+            out["gap_deg"] = float((steps["measured_deg"] - steps["commanded_deg"]).abs().max())
+    out["same"] = np.array_equal(out["pybullet"].pop("key"), out["grid"].pop("key"))
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=10)
+    ap.add_argument("--strides", type=int, default=200)
+    ap.add_argument("--jobs", type=int, default=2)
+    args = ap.parse_args()
+    rows = Parallel(n_jobs=args.jobs)(
+        delayed(one)(j, s, args.strides) for j in ("hip", "knee", "ankle")
+        for s in range(args.seeds))
+    print(f"{args.seeds} seeds, {args.strides} strides; bands: episode-1 median 40-50, "
+          "mean of episodes 11..N 21-26, execution 2-19")
+    for joint in ("hip", "knee", "ankle"):
+        rs = [r for r in rows if r["joint"] == joint]
+        for backend in ("pybullet", "grid"):
+            b = [r[backend] for r in rs]
+            print(f"{joint:5s} {backend:8s} episode-1 median {np.median([x['first'] for x in b]):.1f}"
+                  f"  later mean {min(x['later'] for x in b):.2f}-{max(x['later'] for x in b):.2f}"
+                  f"  execution {min(x['exec'][0] for x in b)}-{max(x['exec'][1] for x in b)}"
+                  f"  median run {np.median([x['seconds'] for x in b]):.1f} s")
+        print(f"{joint:5s} falls {sum(r['falls'] for r in rs)}, max |measured-commanded| "
+              f"{max(r['gap_deg'] for r in rs):.3f} deg, physics records equal grid records in "
+              f"{sum(r['same'] for r in rs)}/{len(rs)} seeds")
+
+
+if __name__ == "__main__":
+    main()

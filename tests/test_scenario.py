@@ -1,0 +1,74 @@
+"""The scenario: the detected ball position keys the lookup tables (thesis 9.3.1, 9.4.3)."""
+
+import json
+
+import cv2
+import numpy as np
+
+from biped_cli.config import resolve
+from biped_cli.detection_run import scenario_key
+from biped_cli.experiment import RunRequest
+from biped_cli.scenario import run_in_scenario
+
+
+def request(tmp_path, phase="execution"):
+    return RunRequest(joint="hip", phase=phase, strides=5, results=tmp_path,
+                      store=tmp_path / "lookup.sqlite", workbooks=False)
+
+
+def test_same_ball_reuses_the_table_and_a_moved_ball_learns_anew(tmp_path):
+    cfg = resolve(None, {"run": {"backend": "grid", "scenario": "auto"}})
+    seen, first = run_in_scenario(cfg, request(tmp_path), ball_xy=(1.5, 0.0))
+    assert seen.scenario == "ball_x1.50_y0.00"
+    assert [o.folder.name.split("-")[1] for o in first] == ["learning", "execution"]
+    again_seen, again = run_in_scenario(cfg, request(tmp_path), ball_xy=(1.5, 0.0))
+    assert again_seen.scenario == seen.scenario
+    assert [o.folder.name.split("-")[1] for o in again] == ["execution"]  # no relearning
+    meta = json.loads((again[0].folder / "run.json").read_text())
+    assert meta["scenario"] == seen.scenario
+    assert meta["table"]["run_dir"] == str(first[0].folder)
+    assert meta["provenance"]["detection"]["found"]
+    moved_seen, moved = run_in_scenario(cfg, request(tmp_path), ball_xy=(1.0, 0.4))
+    assert moved_seen.scenario != seen.scenario
+    assert [o.folder.name.split("-")[1] for o in moved] == ["learning", "execution"]
+
+
+def test_scenario_key_rounds_to_the_grid():
+    assert scenario_key((1.49, 0.02), 0.25) == "ball_x1.50_y0.00"
+    assert scenario_key((1.49, -0.02), 0.25) == "ball_x1.50_y0.00"
+    assert scenario_key((1.2, 0.4), 0.25) == "ball_x1.25_y0.50"
+
+
+def test_detect_command_finds_the_ball(cli, tmp_path):
+    code, out, err = cli("detect", "--ball", "1.2", "0.1", "--results", tmp_path)
+    assert code == 0, err
+    assert "world position x=1.2" in out and "inliers" in out
+    folder = tmp_path / "detect-ball-x1.20-y0.10-r0"
+    summary = json.loads((folder / "detection.json").read_text())
+    assert summary["found"] and (folder / "Detection.xlsx").exists()
+    assert abs(summary["localization"]["world_xyz_m"][0] - 1.2) < 0.05
+
+
+def test_detect_outside_view_is_bad_input(cli, tmp_path):
+    code, _, err = cli("detect", "--ball", "1.5", "5", "--results", tmp_path)
+    assert code == 2 and "outside the camera's view" in err and err.count("\n") == 1
+
+
+def test_detect_no_ball_in_photo_exits_10(cli, tmp_path):
+    rng = np.random.default_rng(0)
+    field = np.full((480, 640, 3), (40, 140, 40), np.uint8)  # a textured pitch, no ball
+    for _ in range(40):
+        p, q = rng.integers(0, 640, 2), rng.integers(0, 480, 2)
+        cv2.line(field, (int(p[0]), int(q[0])), (int(p[1]), int(q[1])), (230, 230, 230), 3)
+    grass = field
+    photo = tmp_path / "grass.png"
+    cv2.imwrite(str(photo), grass)
+    code, _, err = cli("detect", "--scene", photo, "--results", tmp_path)
+    assert code == 10 and "no ball found" in err and err.count("\n") == 1
+
+
+def test_detect_unreadable_photo(cli, tmp_path):
+    bad = tmp_path / "x.png"
+    bad.write_text("not an image")
+    code, _, err = cli("detect", "--scene", bad, "--results", tmp_path)
+    assert code == 2 and "cannot be read" in err and err.count("\n") == 1
