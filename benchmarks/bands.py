@@ -12,7 +12,7 @@ from biped_cli.runner import Rngs, learn, execute
 ap = argparse.ArgumentParser()
 ap.add_argument("--seeds", type=int, default=50)
 SEEDS = ap.parse_args().seeds
-cfg = resolve()
+cfg = resolve(None, {"run": {"backend": "grid"}})
 for joint in ("hip", "knee", "ankle"):
     e1 = []
     later = []
@@ -43,7 +43,7 @@ for joint in ("hip", "knee", "ankle"):
         max(ex),
     )
 for c in (1, 2, 3):
-    cfgc = resolve(f"configs/case{c}.yaml")
+    cfgc = resolve(f"configs/case{c}.yaml", {"run": {"backend": "grid"}})
     reach = []
     first = []
     for seed in range(min(SEEDS, 20)):

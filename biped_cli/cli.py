@@ -416,7 +416,9 @@ def report_cmd(
 ) -> None:
     """Write figures, tables and the comparison with the thesis from saved run folders."""
     from biped_cli.report import build_report
+    from biped_cli.report_data import backend_of_runs
 
+    backend = backend or (None if config else backend_of_runs(results))
     outcome = build_report(results, report_dir, _config(config, backend=backend))
     if not quiet:
         out.print(

@@ -38,7 +38,8 @@ class RunConfig:
     """What a run is about: backend, scenario, leg and the one seed driving every draw."""
 
     seed: int = _f(0, "seed of every random draw in a run (SeedSequence root)")
-    backend: str = _f("grid", "environment backend: grid (exact thesis replica) or pybullet")
+    backend: str = _f("pybullet", "environment backend: pybullet (URDF biped physics) or grid "
+                      "(the exact replica of the thesis code)", "design card; issue 3")
     scenario: str = _f("default", "lookup-store scenario key (the ball position, thesis 9.3.1)")
     leg: str = _f("left", "leg whose joints learn first (thesis 9.3: left, then right)")
 

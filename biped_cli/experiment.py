@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from biped_cli.atomic import atomic_dir
-from biped_cli.config import Config
+from biped_cli.config import Config, RunConfig
 from biped_cli.envs import make_env
 from biped_cli.errors import BipedError, StoreError
 from biped_cli.plots import write_plots
@@ -73,7 +73,7 @@ def learn_command(config: Config, req: RunRequest, config_path: str | None = Non
     parts = ["biped learn", f"--joint {req.joint}", f"--strides {req.table_strides or req.strides}"]
     if config_path:
         parts.append(f"--config {config_path}")
-    if config.run.backend != "grid":
+    if config.run.backend != RunConfig().backend:
         parts.append(f"--backend {config.run.backend}")
     if config.run.scenario != "default":
         parts.append(f"--scenario {config.run.scenario}")

@@ -54,10 +54,16 @@ class StudyDesign:
 
 
 def study_config(config: Config, design: StudyDesign, variant: str, scenario: str) -> Config:
-    """``config`` with the variant and the scenario's goal shift set."""
+    """``config`` with the variant and the scenario's goal shift set, on the grid backend.
+
+    The study is about the agent: on this robot the physics backend reaches every commanded
+    grid state without a fall (README, "Physics"), so its learning records equal the grid's,
+    and the grid runs the 180 study runs about a thousand times faster.
+    """
     agent = dataclasses.replace(config.agent, variant=variant)
     task = dataclasses.replace(config.task, goal_shift=design.goal_shift(scenario))
-    return validate(dataclasses.replace(config, agent=agent, task=task))
+    run = dataclasses.replace(config.run, backend="grid")
+    return validate(dataclasses.replace(config, agent=agent, task=task, run=run))
 
 
 def episodes_to_converge(

@@ -205,3 +205,16 @@ def spread_band(values: np.ndarray, level: float = 0.95) -> Band:
     lo = np.quantile(values, q, axis=0, method="lower")
     hi = np.quantile(values, 1 - q, axis=0, method="higher")
     return Band(med, lo, hi, values.shape[0])
+
+
+def backend_of_runs(results: Path) -> str | None:
+    """The backend of the complete runs under ``results`` when they all used one, else None."""
+    found = set()
+    for root, dirs, files in os.walk(results):
+        dirs[:] = [d for d in dirs if not d.startswith(".")]
+        if RUN_JSON in files:
+            dirs[:] = []
+            info = read_run(Path(root))
+            if info and info.get("status") == "complete" and info.get("backend"):
+                found.add(info["backend"])
+    return found.pop() if len(found) == 1 else None

@@ -1,7 +1,7 @@
 # biped configuration. Every value: what it is; [where the default comes from].
 run:
   seed: 0  # seed of every random draw in a run (SeedSequence root) [our choice]
-  backend: grid  # environment backend: grid (exact thesis replica) or pybullet [our choice]
+  backend: pybullet  # environment backend: pybullet (URDF biped physics) or grid (the exact replica of the thesis code) [design card; issue 3]
   scenario: default  # lookup-store scenario key (the ball position, thesis 9.3.1) [our choice]
   leg: left  # leg whose joints learn first (thesis 9.3: left, then right) [our choice]
 agent:

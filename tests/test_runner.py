@@ -8,6 +8,7 @@ from biped_cli.config import resolve
 from biped_cli.envs import make_env
 from biped_cli.records import TIMING_COLUMNS
 from biped_cli.runner import Rngs, execute, learn
+from conftest import ROOT
 
 
 def run_learning(config, joint="hip", episodes=200, seed=0):
@@ -82,7 +83,7 @@ def test_execution_follows_the_table_from_random_starts(config):
 
 
 def test_execution_start_range_from_config():
-    cfg = resolve(None, {"task": {"execution_start": [5, 5]}})
+    cfg = resolve(None, {"task": {"execution_start": [5, 5]}, "run": {"backend": "grid"}})
     env = make_env(cfg, "knee")
     table = run_learning(cfg, "knee", episodes=10).table
     rec = execute(env, cfg, table, 20, Rngs.from_seed(0))
@@ -90,7 +91,7 @@ def test_execution_start_range_from_config():
 
 
 def test_case_iii_reaches_goal_in_eight_moves():
-    cfg = resolve(__import__("pathlib").Path(__file__).parent.parent / "configs" / "case3.yaml")
+    cfg = resolve(ROOT / "configs" / "case3.yaml", {"run": {"backend": "grid"}})
     rec = run_learning(cfg, episodes=20).records
     # 8 moves from index 1 to 9; the goal move is not counted, so 7 iterations (digest §4)
     assert set(rec.episodes["iterations"]) == {7}

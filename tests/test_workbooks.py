@@ -21,7 +21,7 @@ N = 12
 def written(tmp_path_factory):
     from biped_cli.config import resolve
 
-    cfg = resolve()
+    cfg = resolve(None, {"run": {"backend": "grid"}})
     rec = learn(make_env(cfg, "hip"), cfg, N, Rngs.from_seed(3, "hip")).records
     folder = tmp_path_factory.mktemp("wb")
     paths = write_all(rec, folder, "hip", "learning", N, cfg.task.actions)

@@ -228,23 +228,27 @@ class PyBulletJointEnv(JointEnv):
 
     def _drive(self, state: int, target: int) -> Move:
         """Drive toward grid_deg[target]; the reached index is read from the measured angle."""
-        ok, extras = self._advance(target)
+        ok, extras = self._advance(target, hold=target == state)
         if not ok:
             return Move(reached=state, stable=False, extras=extras)
         return Move(reached=self._nearest(extras["measured_deg"]), stable=True, extras=extras)
 
     # ----------------------------------------------------------------- snapshots
-    def _advance(self, target: int) -> tuple[bool, dict]:
+    def _advance(self, target: int, hold: bool = False) -> tuple[bool, dict]:
         """Drive to `target`; keep the result as the last stable state, or undo a fall.
 
         The simulation is deterministic, so driving to the same target from the same saved
         state always ends in the same state: that state is saved once and its handle reused
-        (saveState costs about as much as a whole move).
+        (saveState costs about as much as a whole move). ``hold`` marks a stay.
         """
         ok, extras = self._go(target)
         if not ok:
             self._restore(self._last)
             return False, extras
+        if hold:
+            # a stable "stay" keeps the pose it started from: no new snapshot (a fall after it
+            # restores the settled state before the stay, which it barely differs from)
+            return True, extras
         key = (self._last, target)
         child = self._children.get(key)
         if child is None:
