@@ -50,21 +50,29 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=2)
     args = ap.parse_args()
     rows = Parallel(n_jobs=args.jobs)(
-        delayed(one)(j, s, args.strides) for j in ("hip", "knee", "ankle")
-        for s in range(args.seeds))
-    print(f"{args.seeds} seeds, {args.strides} strides; bands: episode-1 median 40-50, "
-          "mean of episodes 11..N 21-26, execution 2-19")
+        delayed(one)(j, s, args.strides)
+        for j in ("hip", "knee", "ankle")
+        for s in range(args.seeds)
+    )
+    print(
+        f"{args.seeds} seeds, {args.strides} strides; bands: episode-1 median 40-50, "
+        "mean of episodes 11..N 21-26, execution 2-19"
+    )
     for joint in ("hip", "knee", "ankle"):
         rs = [r for r in rows if r["joint"] == joint]
         for backend in ("pybullet", "grid"):
             b = [r[backend] for r in rs]
-            print(f"{joint:5s} {backend:8s} episode-1 median {np.median([x['first'] for x in b]):.1f}"
-                  f"  later mean {min(x['later'] for x in b):.2f}-{max(x['later'] for x in b):.2f}"
-                  f"  execution {min(x['exec'][0] for x in b)}-{max(x['exec'][1] for x in b)}"
-                  f"  median run {np.median([x['seconds'] for x in b]):.1f} s")
-        print(f"{joint:5s} falls {sum(r['falls'] for r in rs)}, max |measured-commanded| "
-              f"{max(r['gap_deg'] for r in rs):.3f} deg, physics records equal grid records in "
-              f"{sum(r['same'] for r in rs)}/{len(rs)} seeds")
+            print(
+                f"{joint:5s} {backend:8s} episode-1 median {np.median([x['first'] for x in b]):.1f}"
+                f"  later mean {min(x['later'] for x in b):.2f}-{max(x['later'] for x in b):.2f}"
+                f"  execution {min(x['exec'][0] for x in b)}-{max(x['exec'][1] for x in b)}"
+                f"  median run {np.median([x['seconds'] for x in b]):.1f} s"
+            )
+        print(
+            f"{joint:5s} falls {sum(r['falls'] for r in rs)}, max |measured-commanded| "
+            f"{max(r['gap_deg'] for r in rs):.3f} deg, physics records equal grid records in "
+            f"{sum(r['same'] for r in rs)}/{len(rs)} seeds"
+        )
 
 
 if __name__ == "__main__":

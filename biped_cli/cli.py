@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import json
 import shlex
-from dataclasses import replace
 import sys
 from contextlib import contextmanager
+from dataclasses import replace
 from pathlib import Path
 from typing import Annotated
 
@@ -96,9 +96,13 @@ def _config(config: Path | None, **run):
 
 
 @contextmanager
-def _progress(total: int, label: str, quiet: bool):
-    """A rich progress bar over episodes on stderr, started at the first finished episode."""
-    if quiet:
+def _progress(total: int | None, label: str, quiet: bool):
+    """A rich progress bar on stderr (episodes of a run, or runs of a sweep).
+
+    It starts at the first update and is left out when quiet or when stderr is no terminal
+    (no bar, and no stray blank line, in logs and pipes).
+    """
+    if quiet or not err.is_terminal:
         yield None
         return
     bar = Progress(
@@ -111,10 +115,10 @@ def _progress(total: int, label: str, quiet: bool):
     )
     task = bar.add_task(label, total=total)
 
-    def update(done: int) -> None:
+    def update(done: int, of: int | None = None) -> None:
         if not bar.live.is_started:
             bar.start()
-        bar.update(task, completed=done)
+        bar.update(task, completed=done, **({"total": of} if of is not None else {}))
 
     try:
         yield update
@@ -125,52 +129,85 @@ def _progress(total: int, label: str, quiet: bool):
 
 Ball = Annotated[
     tuple[float, float] | None,
-    typer.Option(metavar="X Y", help="Ball position on the ground, world metres "
-                 "[config vision.ball_default_xy, default 1.5 0].", show_default=False),
+    typer.Option(
+        metavar="X Y",
+        help="Ball position on the ground, world metres "
+        "[config vision.ball_default_xy, default 1.5 0].",
+        show_default=False,
+    ),
 ]
 Rotation = Annotated[float, typer.Option(help="In-plane rotation of the ball (deg).")]
 TableStrides = Annotated[
     int | None,
-    typer.Option(min=1, metavar="N", help="Use the table learned with N strides "
-                 "[default: the newest].", show_default=False),
+    typer.Option(
+        min=1,
+        metavar="N",
+        help="Use the table learned with N strides [default: the newest].",
+        show_default=False,
+    ),
 ]
-SCENARIO_HELP = " 'auto' detects the ball with the torso camera and keys the tables by its position."
+SCENARIO_HELP = (
+    " 'auto' detects the ball with the torso camera and keys the tables by its position."
+)
 
 
-def _run_phase(phase: str, joint: str, strides: int, quiet: bool, config: Path | None,
-               results: Path, store: Path | None, ball=None, rotation: float = 0.0,
-               table_strides: int | None = None, **run) -> None:
+def _run_phase(
+    phase: str,
+    joint: str,
+    strides: int,
+    quiet: bool,
+    config: Path | None,
+    results: Path,
+    store: Path | None,
+    ball=None,
+    rotation: float = 0.0,
+    table_strides: int | None = None,
+    **run,
+) -> None:
     from biped_cli.experiment import RunRequest
     from biped_cli.scenario import run_in_scenario
 
     cfg = _config(config, **run)
-    req = RunRequest(joint=joint, phase=phase, strides=strides, results=results,
-                     store=store or results / "lookup.sqlite", command=_command_line(),
-                     table_strides=table_strides)
+    req = RunRequest(
+        joint=joint,
+        phase=phase,
+        strides=strides,
+        results=results,
+        store=store or results / "lookup.sqlite",
+        command=_command_line(),
+        table_strides=table_strides,
+    )
     total = strides * (2 * len(cfg.joints) if joint == "all" else 1)
     with _progress(total, f"{joint} {phase}", quiet) as progress:
-        seen, outcomes = run_in_scenario(cfg, req, progress, str(config) if config else None,
-                                         ball, rotation)
+        seen, outcomes = run_in_scenario(
+            cfg, req, progress, str(config) if config else None, ball, rotation
+        )
     if quiet:
         return
     if seen is not None:
         loc = seen.summary["localization"] or {}
         xyz = loc.get("world_xyz_m") or [float("nan")] * 2
-        out.print(f"ball at x={xyz[0]:.2f} y={xyz[1]:.2f} m -> scenario {seen.scenario}"
-                  + (" (new: learned from scratch)" if len(outcomes) > 1 else ""))
+        out.print(
+            f"ball at x={xyz[0]:.2f} y={xyz[1]:.2f} m -> scenario {seen.scenario}"
+            + (" (new: learned from scratch)" if len(outcomes) > 1 else "")
+        )
     for outcome in outcomes:
         if joint == "all":
             parts = json.loads((outcome.folder / "run.json").read_text())["parts"]
             for name, p in parts.items():
-                out.print(f"{name}: iterations first {p['first_iterations']}, min "
-                          f"{p['min_iterations']}, max {p['max_iterations']}; goal at "
-                          f"{p['goal_angle_deg']:.1f} deg")
+                out.print(
+                    f"{name}: iterations first {p['first_iterations']}, min "
+                    f"{p['min_iterations']}, max {p['max_iterations']}; goal at "
+                    f"{p['goal_angle_deg']:.1f} deg"
+                )
             out.print(f"wrote {outcome.folder}")
             continue
         h = outcome.records.episodes["iterations"]
         info = outcome.folder.name.split("-")[1]
-        out.print(f"{joint} {info}: {len(h)} episodes, iterations first {h.iloc[0]}, "
-                  f"min {h.min()}, max {h.max()}; {outcome.timings_s['run_s']:.2f} s")
+        out.print(
+            f"{joint} {info}: {len(h)} episodes, iterations first {h.iloc[0]}, "
+            f"min {h.min()}, max {h.max()}; {outcome.timings_s['run_s']:.2f} s"
+        )
         out.print(f"wrote {outcome.folder}")
 
 
@@ -183,15 +220,29 @@ def learn(
     results: Results = Path("results"),
     store: Store = None,
     backend: Backend = None,
-    scenario: Annotated[str | None, typer.Option(help=Scenario.__metadata__[0].help + SCENARIO_HELP,
-                                                 show_default=False)] = None,
+    scenario: Annotated[
+        str | None,
+        typer.Option(help=Scenario.__metadata__[0].help + SCENARIO_HELP, show_default=False),
+    ] = None,
     ball: Ball = None,
     rotation: Rotation = 0.0,
     quiet: Quiet = False,
 ) -> None:
     """Learning phase: Q-learning from the first grid state, then store the lookup table."""
-    _run_phase("learning", joint, strides, quiet, config, results, store, ball, rotation,
-               seed=seed, backend=backend, scenario=scenario)
+    _run_phase(
+        "learning",
+        joint,
+        strides,
+        quiet,
+        config,
+        results,
+        store,
+        ball,
+        rotation,
+        seed=seed,
+        backend=backend,
+        scenario=scenario,
+    )
 
 
 @app.command()
@@ -203,33 +254,81 @@ def execute(
     results: Results = Path("results"),
     store: Store = None,
     backend: Backend = None,
-    scenario: Annotated[str | None, typer.Option(help=Scenario.__metadata__[0].help + SCENARIO_HELP
-                                                 + " A new scenario is learned first.",
-                                                 show_default=False)] = None,
+    scenario: Annotated[
+        str | None,
+        typer.Option(
+            help=Scenario.__metadata__[0].help
+            + SCENARIO_HELP
+            + " A new scenario is learned first.",
+            show_default=False,
+        ),
+    ] = None,
     ball: Ball = None,
     rotation: Rotation = 0.0,
     table_strides: TableStrides = None,
     quiet: Quiet = False,
 ) -> None:
     """Execution phase: follow the stored table from random start states (thesis 9.3.3)."""
-    _run_phase("execution", joint, strides, quiet, config, results, store, ball, rotation,
-               table_strides, seed=seed, backend=backend, scenario=scenario)
+    _run_phase(
+        "execution",
+        joint,
+        strides,
+        quiet,
+        config,
+        results,
+        store,
+        ball,
+        rotation,
+        table_strides,
+        seed=seed,
+        backend=backend,
+        scenario=scenario,
+    )
 
 
 @app.command()
 def detect(
     ball: Ball = None,
     rotation: Rotation = 0.0,
-    scene: Annotated[Path | None, typer.Option(metavar="PHOTO", help="Your own scene image "
-                     "instead of a rendered one.", show_default=False)] = None,
-    reference: Annotated[Path | None, typer.Option(metavar="BALL", help="Reference image of "
-                         "the ball [default: the shipped rendered one].", show_default=False)] = None,
-    detector: Annotated[str | None, typer.Option(help="orb, sift, or surf where the installed "
-                        "OpenCV has it [config vision.detector].", show_default=False)] = None,
-    camera_height: Annotated[float | None, typer.Option(metavar="M", help="Camera height above "
-                             "the ground (m), for metres from a photo.", show_default=False)] = None,
-    camera_pitch: Annotated[float | None, typer.Option(metavar="DEG", help="Camera pitch below "
-                            "the horizon (deg), for metres from a photo.", show_default=False)] = None,
+    scene: Annotated[
+        Path | None,
+        typer.Option(
+            metavar="PHOTO",
+            help="Your own scene image instead of a rendered one.",
+            show_default=False,
+        ),
+    ] = None,
+    reference: Annotated[
+        Path | None,
+        typer.Option(
+            metavar="BALL",
+            help="Reference image of the ball [default: the shipped rendered one].",
+            show_default=False,
+        ),
+    ] = None,
+    detector: Annotated[
+        str | None,
+        typer.Option(
+            help="orb, sift, or surf where the installed OpenCV has it [config vision.detector].",
+            show_default=False,
+        ),
+    ] = None,
+    camera_height: Annotated[
+        float | None,
+        typer.Option(
+            metavar="M",
+            help="Camera height above the ground (m), for metres from a photo.",
+            show_default=False,
+        ),
+    ] = None,
+    camera_pitch: Annotated[
+        float | None,
+        typer.Option(
+            metavar="DEG",
+            help="Camera pitch below the horizon (deg), for metres from a photo.",
+            show_default=False,
+        ),
+    ] = None,
     config: ConfigFile = None,
     results: Results = Path("results"),
     quiet: Quiet = False,
@@ -244,27 +343,41 @@ def detect(
     problems = vision_cfg.validate()
     if problems:
         raise ConfigError(problems[0])
-    camera = {k: v for k, v in (("height_m", camera_height), ("pitch_deg", camera_pitch))
-              if v is not None}
+    camera = {
+        k: v for k, v in (("height_m", camera_height), ("pitch_deg", camera_pitch)) if v is not None
+    }
     ensure_writable(results)
     xy = tuple(vision_cfg.ball_default_xy if ball is None else ball)
-    folder = (results / f"detect-{scene.stem}" if scene is not None
-              else detection_folder(results, xy, rotation))
-    summary = run_detection(vision_cfg, ball_xy=xy, rotation_deg=rotation, out_dir=folder,
-                            scene_path=scene, reference_path=reference,
-                            camera_params=camera or None)
+    folder = (
+        results / f"detect-{scene.stem}"
+        if scene is not None
+        else detection_folder(results, xy, rotation)
+    )
+    summary = run_detection(
+        vision_cfg,
+        ball_xy=xy,
+        rotation_deg=rotation,
+        out_dir=folder,
+        scene_path=scene,
+        reference_path=reference,
+        camera_params=camera or None,
+    )
     if quiet:
         return
     det, loc = summary["detection"], summary["localization"] or {}
     u, v = det["centre_px"]
-    out.print(f"ball found by {det['detector']}: {det['n_reference_keypoints']} reference / "
-              f"{det['n_scene_keypoints']} scene keypoints, {det['n_matches']} matches, "
-              f"{det['n_inliers']} inliers, {summary['time_ms']:.1f} ms")
+    out.print(
+        f"ball found by {det['detector']}: {det['n_reference_keypoints']} reference / "
+        f"{det['n_scene_keypoints']} scene keypoints, {det['n_matches']} matches, "
+        f"{det['n_inliers']} inliers, {summary['time_ms']:.1f} ms"
+    )
     out.print(f"centre at pixel ({u:.1f}, {v:.1f})")
     if loc.get("world_xyz_m"):
         x, y, _ = loc["world_xyz_m"]
-        out.print(f"world position x={x:.3f} y={y:.3f} m ({loc['method']}), "
-                  f"distance {loc['distance_m']:.3f} m; scenario {summary['scenario']}")
+        out.print(
+            f"world position x={x:.3f} y={y:.3f} m ({loc['method']}), "
+            f"distance {loc['distance_m']:.3f} m; scenario {summary['scenario']}"
+        )
     out.print(f"wrote {folder}")
 
 
@@ -323,34 +436,6 @@ ReportOut = Annotated[
 ]
 
 
-@contextmanager
-def _runs_progress(quiet: bool):
-    """A rich progress bar counting finished runs of a sweep (stderr)."""
-    if quiet:
-        yield None
-        return
-    bar = Progress(
-        TextColumn("[bold]runs"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        console=err,
-        transient=True,
-    )
-    task = bar.add_task("runs", total=None)
-
-    def update(done: int, total: int) -> None:
-        if not bar.live.is_started:
-            bar.start()
-        bar.update(task, completed=done, total=total)
-
-    try:
-        yield update
-    finally:
-        if bar.live.is_started:
-            bar.stop()
-
-
 @app.command()
 def reproduce(
     seeds: Annotated[
@@ -398,7 +483,7 @@ def reproduce(
         command=_command_line(),
     )
     where = report_dir or results / "report"
-    with _runs_progress(quiet) as progress:
+    with _progress(None, "runs", quiet) as progress:
         summary = run_sweep(cfg, opts, progress, where if report else None)
     if not quiet:
         out.print(f"{summary.total} runs: {summary.ran} ran, {summary.skipped} already complete")

@@ -84,8 +84,13 @@ def learn_command(config: Config, req: RunRequest, config_path: str | None = Non
     return " ".join(parts)
 
 
-def find_table(config: Config, req: RunRequest, joint: str, leg: str | None = None,
-               config_path: str | None = None):
+def find_table(
+    config: Config,
+    req: RunRequest,
+    joint: str,
+    leg: str | None = None,
+    config_path: str | None = None,
+):
     """(metadata, table) an execution run follows; a StoreError naming `biped learn` if none."""
     found = LookupStore(req.store).find(store_key(config, joint, leg), req.table_strides)
     if found is None:
@@ -97,9 +102,16 @@ def find_table(config: Config, req: RunRequest, joint: str, leg: str | None = No
     return found
 
 
-def simulate(config: Config, joint: str, phase: str, strides: int, table=None,
-             progress: Progress | None = None, leg: str | None = None,
-             fixed_deg: dict[str, float] | None = None):
+def simulate(
+    config: Config,
+    joint: str,
+    phase: str,
+    strides: int,
+    table=None,
+    progress: Progress | None = None,
+    leg: str | None = None,
+    fixed_deg: dict[str, float] | None = None,
+):
     """Learn (``table`` None) or execute ``table`` for ``joint``: (records, table, seconds)."""
     leg = leg or config.run.leg
     env = make_env(config, joint, fixed_deg=fixed_deg, leg=leg)
@@ -116,8 +128,15 @@ def simulate(config: Config, joint: str, phase: str, strides: int, table=None,
     return records, table, time.perf_counter() - t0
 
 
-def write_outputs(folder: Path, records: RunRecords, config: Config, joint: str, phase: str,
-                  strides: int, workbooks: bool = True) -> dict[str, float]:
+def write_outputs(
+    folder: Path,
+    records: RunRecords,
+    config: Config,
+    joint: str,
+    phase: str,
+    strides: int,
+    workbooks: bool = True,
+) -> dict[str, float]:
     """Records, and optionally the three workbooks and plots, into ``folder``; timings."""
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
@@ -146,15 +165,20 @@ def run(
         return run_all(config, req, progress, config_path)
     check_request(config, req)
     store = LookupStore(req.store)
-    found = find_table(config, req, req.joint, None, config_path) if req.phase == "execution" else None
+    found = (
+        find_table(config, req, req.joint, None, config_path) if req.phase == "execution" else None
+    )
     results = ensure_writable(req.results)
     started = now()
-    records, table, run_s = simulate(config, req.joint, req.phase, req.strides,
-                                     None if found is None else found[1], progress)
+    records, table, run_s = simulate(
+        config, req.joint, req.phase, req.strides, None if found is None else found[1], progress
+    )
     folder = results / run_name(config, req.joint, req.phase, req.strides)
     with atomic_dir(folder) as tmp:
-        timings = {"run_s": run_s, **write_outputs(tmp, records, config, req.joint, req.phase,
-                                                   req.strides, req.workbooks)}
+        timings = {
+            "run_s": run_s,
+            **write_outputs(tmp, records, config, req.joint, req.phase, req.strides, req.workbooks),
+        }
         info = {
             "status": "complete",
             "joint": req.joint,
@@ -175,8 +199,9 @@ def run(
             info["provenance"] = req.provenance
         write_metadata(tmp, config, req.command, info)
         if req.phase == "learning":
-            store.save(store_key(config, req.joint), req.strides, table, config.run.seed,
-                       str(folder))
+            store.save(
+                store_key(config, req.joint), req.strides, table, config.run.seed, str(folder)
+            )
     return RunOutcome(folder, records, timings)
 
 

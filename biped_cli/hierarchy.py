@@ -52,8 +52,12 @@ def _offset(progress: Progress | None, done: int):
     return lambda episodes: progress(done + episodes)
 
 
-def run_all(config: Config, req: RunRequest, progress: Progress | None = None,
-            config_path: str | None = None) -> RunOutcome:
+def run_all(
+    config: Config,
+    req: RunRequest,
+    progress: Progress | None = None,
+    config_path: str | None = None,
+) -> RunOutcome:
     """Every joint of both legs, hierarchically, into one run folder."""
     from biped_cli.experiment import check_request
 
@@ -62,8 +66,11 @@ def run_all(config: Config, req: RunRequest, progress: Progress | None = None,
     store = LookupStore(req.store)
     tables = {}
     if req.phase == "execution":
-        tables = {(leg, joint): find_table(config, req, joint, leg, config_path)
-                  for leg in leg_order(config) for joint in config.joints}
+        tables = {
+            (leg, joint): find_table(config, req, joint, leg, config_path)
+            for leg in leg_order(config)
+            for joint in config.joints
+        }
     results = ensure_writable(req.results)
     started = now()
     folder = results / run_name(config, "all", req.phase, req.strides)
@@ -74,40 +81,64 @@ def run_all(config: Config, req: RunRequest, progress: Progress | None = None,
         for joint in config.joints:
             found = tables.get((leg, joint))
             records, table, run_s = simulate(
-                config, joint, req.phase, req.strides, None if found is None else found[1],
-                _offset(progress, done), leg=leg, fixed_deg=dict(fixed))
+                config,
+                joint,
+                req.phase,
+                req.strides,
+                None if found is None else found[1],
+                _offset(progress, done),
+                leg=leg,
+                fixed_deg=dict(fixed),
+            )
             done += req.strides
             if k and "sim_time_s" in records.steps.columns:
                 records.steps["sim_time_s"] += k * LEG_DELAY_S
             fixed[joint] = goal_angle_deg(records)
             name = f"{leg}-{joint}"
             parts[name], learned[(leg, joint)] = records, table
-            summaries[name] = {**headline(records), "goal_angle_deg": fixed[joint],
-                               "held_deg": {j: a for j, a in fixed.items() if j != joint},
-                               "start_delay_s": k * LEG_DELAY_S,
-                               "table": None if found is None else found[0]}
+            summaries[name] = {
+                **headline(records),
+                "goal_angle_deg": fixed[joint],
+                "held_deg": {j: a for j, a in fixed.items() if j != joint},
+                "start_delay_s": k * LEG_DELAY_S,
+                "table": None if found is None else found[0],
+            }
             timings[name] = {"run_s": run_s}
     with atomic_dir(folder) as tmp:
         for name, records in parts.items():
             sub = tmp / name
             sub.mkdir()
             leg, joint = name.split("-", 1)
-            timings[name].update(write_outputs(sub, records, config, joint, req.phase,
-                                               req.strides, req.workbooks))
+            timings[name].update(
+                write_outputs(sub, records, config, joint, req.phase, req.strides, req.workbooks)
+            )
         info = {
-            "status": "complete", "joint": "all", "phase": req.phase, "strides": req.strides,
-            "scenario": config.run.scenario, "legs": list(leg_order(config)),
-            "joints": list(config.joints), "backend": config.run.backend,
+            "status": "complete",
+            "joint": "all",
+            "phase": req.phase,
+            "strides": req.strides,
+            "scenario": config.run.scenario,
+            "legs": list(leg_order(config)),
+            "joints": list(config.joints),
+            "backend": config.run.backend,
             "fingerprints": {j: config.fingerprint(j) for j in config.joints},
-            "store": str(req.store), "started": started, "finished": now(),
-            "timings_s": timings, "parts": summaries,
+            "store": str(req.store),
+            "started": started,
+            "finished": now(),
+            "timings_s": timings,
+            "parts": summaries,
         }
         if req.provenance:
             info["provenance"] = req.provenance
         write_metadata(tmp, config, req.command, info)
         if req.phase == "learning":
             for (leg, joint), table in learned.items():
-                store.save(store_key(config, joint, leg), req.strides, table, config.run.seed,
-                           f"{folder}/{leg}-{joint}")
+                store.save(
+                    store_key(config, joint, leg),
+                    req.strides,
+                    table,
+                    config.run.seed,
+                    f"{folder}/{leg}-{joint}",
+                )
     first = parts[f"{leg_order(config)[0]}-{next(iter(config.joints))}"]
     return RunOutcome(folder, first, {"run_s": sum(t["run_s"] for t in timings.values())})

@@ -31,7 +31,7 @@ RUN_JSON, CONFIG_YAML, COMMAND_TXT = "run.json", "config.yaml", "command.txt"
 
 
 def run_name(config: Config, joint: str, phase: str, strides: int) -> str:
-    """``<joint>-<phase>-<N>-s<seed>-<hash>``: differs whenever anything that shapes the run does."""
+    """``<joint>-<phase>-<N>-s<seed>-<hash>``: differs whenever what shapes the run does."""
     joints = list(config.joints) if joint == "all" else [joint]
     ident = json.dumps(
         [[config.fingerprint(j) for j in joints], config.run.scenario, config.run.leg]

@@ -48,8 +48,14 @@ def with_scenario(config: Config, scenario: str) -> Config:
     return dataclasses.replace(config, run=dataclasses.replace(config.run, scenario=scenario))
 
 
-def run_in_scenario(config: Config, req, progress=None, config_path: str | None = None,
-                    ball_xy=None, rotation_deg: float = 0.0):
+def run_in_scenario(
+    config: Config,
+    req,
+    progress=None,
+    config_path: str | None = None,
+    ball_xy=None,
+    rotation_deg: float = 0.0,
+):
     """Run ``req``; with scenario ``auto``, detect the ball first and key the tables by it.
 
     An execution run in a scenario never seen before learns it from scratch first (thesis
@@ -62,12 +68,18 @@ def run_in_scenario(config: Config, req, progress=None, config_path: str | None 
     seen = sight(config, req.results, ball_xy, rotation_deg)
     config = with_scenario(config, seen.scenario)
     keep = ("found", "detector", "localization", "scenario", "time_ms")
-    req = dataclasses.replace(req, provenance={"detection": {k: seen.summary.get(k) for k in keep},
-                                               "detection_folder": str(seen.folder)})
+    req = dataclasses.replace(
+        req,
+        provenance={
+            "detection": {k: seen.summary.get(k) for k in keep},
+            "detection_folder": str(seen.folder),
+        },
+    )
     outcomes = []
     if req.phase == "execution" and not has_table(config, req):
-        learn_req = dataclasses.replace(req, phase="learning",
-                                        strides=req.table_strides or req.strides)
+        learn_req = dataclasses.replace(
+            req, phase="learning", strides=req.table_strides or req.strides
+        )
         outcomes.append(run(config, learn_req, progress, config_path))
     outcomes.append(run(config, req, progress, config_path))
     return seen, outcomes

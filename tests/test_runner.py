@@ -3,12 +3,12 @@
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import ROOT
 
 from biped_cli.config import resolve
 from biped_cli.envs import make_env
 from biped_cli.records import TIMING_COLUMNS
 from biped_cli.runner import Rngs, execute, learn
-from conftest import ROOT
 
 
 def run_learning(config, joint="hip", episodes=200, seed=0):

@@ -12,8 +12,14 @@ from biped_cli.scenario import run_in_scenario
 
 
 def request(tmp_path, phase="execution"):
-    return RunRequest(joint="hip", phase=phase, strides=5, results=tmp_path,
-                      store=tmp_path / "lookup.sqlite", workbooks=False)
+    return RunRequest(
+        joint="hip",
+        phase=phase,
+        strides=5,
+        results=tmp_path,
+        store=tmp_path / "lookup.sqlite",
+        workbooks=False,
+    )
 
 
 def test_same_ball_reuses_the_table_and_a_moved_ball_learns_anew(tmp_path):

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-
 from dataclasses import replace
 
 import numpy as np
@@ -18,8 +17,10 @@ PHYSICS = PhysicsConfig()
 
 
 def standing(sim: Simulator, leg_deg=(0.0, 0.0, 0.0, 0.0, 0.0)) -> dict[str, float]:
-    pose = {**dict(zip(leg_joint_names("left"), leg_deg)),
-            **dict(zip(leg_joint_names("right"), leg_deg))}
+    pose = {
+        **dict(zip(leg_joint_names("left"), leg_deg)),
+        **dict(zip(leg_joint_names("right"), leg_deg)),
+    }
     sim.place(pose, "left_foot", (0.0, 0.05))
     return pose
 

@@ -1,4 +1,5 @@
 """Generator of urdf/biped.urdf (numbers documented in the file and README)."""
+
 import math
 from pathlib import Path
 
@@ -11,22 +12,22 @@ m_shank = M_REF * FR["shank"]
 m_foot = M_REF * FR["foot"]
 m_torso = M_REF * FR["trunk"] - 4 * HIP_LINK_KG - CAM_KG
 
-TORSO = (0.15, 0.33, 0.20)   # x depth, y width(=Table "length"), z height (our choice)
+TORSO = (0.15, 0.33, 0.20)  # x depth, y width(=Table "length"), z height (our choice)
 HIP_Y = 0.0825
 THIGH_L, THIGH_R = 0.38, 0.48 / (2 * math.pi)
 SHANK_L, SHANK_R = 0.38, 0.37 / (2 * math.pi)
 FOOT = (0.24, 0.09, 0.10)
-FOOT_X = 0.03         # sole centre ahead of the ankle axis
+FOOT_X = 0.03  # sole centre ahead of the ankle axis
 FOOT_MEDIAL = 0.0325  # sole centre medial of the ankle axis
 THIGH_COLL_GAP = 0.08  # collision cylinder starts this far below the hip axis
 
 
 def box_inertia(m, x, y, z):
-    return (m * (y*y + z*z) / 12, m * (x*x + z*z) / 12, m * (x*x + y*y) / 12)
+    return (m * (y * y + z * z) / 12, m * (x * x + z * z) / 12, m * (x * x + y * y) / 12)
 
 
 def cyl_inertia(m, r, l):
-    ixx = m * (3*r*r + l*l) / 12
+    ixx = m * (3 * r * r + l * l) / 12
     return (ixx, ixx, m * r * r / 2)
 
 
@@ -36,10 +37,12 @@ def f(v):
 
 def inertial(m, xyz, inert):
     ixx, iyy, izz = inert
-    return (f'    <inertial>\n      <origin xyz="{f(xyz[0])} {f(xyz[1])} {f(xyz[2])}" rpy="0 0 0"/>\n'
-            f'      <mass value="{f(m)}"/>\n'
-            f'      <inertia ixx="{f(ixx)}" ixy="0" ixz="0" iyy="{f(iyy)}" iyz="0" izz="{f(izz)}"/>\n'
-            '    </inertial>\n')
+    return (
+        f'    <inertial>\n      <origin xyz="{f(xyz[0])} {f(xyz[1])} {f(xyz[2])}" rpy="0 0 0"/>\n'
+        f'      <mass value="{f(m)}"/>\n'
+        f'      <inertia ixx="{f(ixx)}" ixy="0" ixz="0" iyy="{f(iyy)}" iyz="0" izz="{f(izz)}"/>\n'
+        "    </inertial>\n"
+    )
 
 
 def geom(kind, xyz, dims, material=None, collision=True, visual=True):
@@ -58,13 +61,15 @@ def geom(kind, xyz, dims, material=None, collision=True, visual=True):
 
 
 def joint(name, parent, child, xyz, axis, lo, hi, effort, vel, damping=1.0):
-    return (f'  <joint name="{name}" type="revolute">\n'
-            f'    <parent link="{parent}"/>\n    <child link="{child}"/>\n'
-            f'    <origin xyz="{f(xyz[0])} {f(xyz[1])} {f(xyz[2])}" rpy="0 0 0"/>\n'
-            f'    <axis xyz="{axis}"/>\n'
-            f'    <limit lower="{math.radians(lo):.9f}" upper="{math.radians(hi):.9f}" '
-            f'effort="{f(effort)}" velocity="{f(vel)}"/>\n'
-            f'    <dynamics damping="{f(damping)}" friction="0"/>\n  </joint>\n')
+    return (
+        f'  <joint name="{name}" type="revolute">\n'
+        f'    <parent link="{parent}"/>\n    <child link="{child}"/>\n'
+        f'    <origin xyz="{f(xyz[0])} {f(xyz[1])} {f(xyz[2])}" rpy="0 0 0"/>\n'
+        f'    <axis xyz="{axis}"/>\n'
+        f'    <limit lower="{math.radians(lo):.9f}" upper="{math.radians(hi):.9f}" '
+        f'effort="{f(effort)}" velocity="{f(vel)}"/>\n'
+        f'    <dynamics damping="{f(damping)}" friction="0"/>\n  </joint>\n'
+    )
 
 
 # joint limits (deg): Table 3.2 proposed range, widened where noted in the README
@@ -84,50 +89,88 @@ out.append('  <material name="torso_grey"><color rgba="0.55 0.57 0.6 1"/></mater
 out.append('  <material name="leg_blue"><color rgba="0.1 0.3 0.7 1"/></material>\n')
 out.append('  <material name="foot_dark"><color rgba="0.15 0.15 0.15 1"/></material>\n')
 out.append('  <material name="camera_black"><color rgba="0 0 0 1"/></material>\n')
-out.append('  <link name="torso">\n' + inertial(m_torso, (0, 0, 0), box_inertia(m_torso, *TORSO))
-           + geom("box", (0, 0, 0), TORSO, "torso_grey") + '  </link>\n')
+out.append(
+    '  <link name="torso">\n'
+    + inertial(m_torso, (0, 0, 0), box_inertia(m_torso, *TORSO))
+    + geom("box", (0, 0, 0), TORSO, "torso_grey")
+    + "  </link>\n"
+)
 cam_size = (0.03, 0.06, 0.04)
-out.append('  <link name="camera_link">\n' + inertial(CAM_KG, (0, 0, 0), box_inertia(CAM_KG, *cam_size))
-           + geom("box", (0, 0, 0), cam_size, "camera_black", collision=False) + '  </link>\n')
+out.append(
+    '  <link name="camera_link">\n'
+    + inertial(CAM_KG, (0, 0, 0), box_inertia(CAM_KG, *cam_size))
+    + geom("box", (0, 0, 0), cam_size, "camera_black", collision=False)
+    + "  </link>\n"
+)
 cam_pitch = math.radians(45)  # sees the ground 0.5-2.5 m ahead (ball detection)
-out.append('  <joint name="camera_mount" type="fixed">\n    <parent link="torso"/>\n'
-           '    <child link="camera_link"/>\n'
-           f'    <origin xyz="{f(TORSO[0]/2 + cam_size[0]/2)} 0 {f(TORSO[2]/4)}" rpy="0 {f(cam_pitch)} 0"/>\n'
-           '  </joint>\n')
+out.append(
+    '  <joint name="camera_mount" type="fixed">\n    <parent link="torso"/>\n'
+    '    <child link="camera_link"/>\n'
+    f'    <origin xyz="{f(TORSO[0] / 2 + cam_size[0] / 2)} 0 {f(TORSO[2] / 4)}" rpy="0 {f(cam_pitch)} 0"/>\n'
+    "  </joint>\n"
+)
 hip_z = -TORSO[2] / 2
 small = box_inertia(HIP_LINK_KG, 0.05, 0.05, 0.05)
 for side, s in (("left", 1), ("right", -1)):
     p = side + "_"
     # mirrored axes: positive roll = abduction, positive yaw = external (toe-out) rotation
-    ax = {"hip_yaw": f"0 0 {s}", "hip_roll": f"{s} 0 0", "hip_pitch": "0 -1 0",
-          "knee_pitch": "0 1 0", "ankle_pitch": "0 -1 0"}
-    out.append(f'  <link name="{p}hip_yaw_link">\n' + inertial(HIP_LINK_KG, (0, 0, 0), small) + '  </link>\n')
-    out.append(f'  <link name="{p}hip_roll_link">\n' + inertial(HIP_LINK_KG, (0, 0, 0), small) + '  </link>\n')
+    ax = {
+        "hip_yaw": f"0 0 {s}",
+        "hip_roll": f"{s} 0 0",
+        "hip_pitch": "0 -1 0",
+        "knee_pitch": "0 1 0",
+        "ankle_pitch": "0 -1 0",
+    }
+    out.append(
+        f'  <link name="{p}hip_yaw_link">\n'
+        + inertial(HIP_LINK_KG, (0, 0, 0), small)
+        + "  </link>\n"
+    )
+    out.append(
+        f'  <link name="{p}hip_roll_link">\n'
+        + inertial(HIP_LINK_KG, (0, 0, 0), small)
+        + "  </link>\n"
+    )
     coll_len = THIGH_L - THIGH_COLL_GAP
-    out.append(f'  <link name="{p}thigh">\n'
-               + inertial(m_thigh, (0, 0, -THIGH_L/2), cyl_inertia(m_thigh, THIGH_R, THIGH_L))
-               + geom("cyl", (0, 0, -THIGH_L/2), (THIGH_R, THIGH_L), "leg_blue", collision=False)
-               + geom("cyl", (0, 0, -THIGH_COLL_GAP - coll_len/2), (THIGH_R, coll_len), visual=False)
-               + '  </link>\n')
-    out.append(f'  <link name="{p}shank">\n'
-               + inertial(m_shank, (0, 0, -SHANK_L/2), cyl_inertia(m_shank, SHANK_R, SHANK_L))
-               + geom("cyl", (0, 0, -SHANK_L/2), (SHANK_R, SHANK_L), "leg_blue")
-               + '  </link>\n')
-    fc = (FOOT_X, -s * FOOT_MEDIAL, -FOOT[2]/2)
-    out.append(f'  <link name="{p}foot">\n'
-               + inertial(m_foot, fc, box_inertia(m_foot, *FOOT))
-               + geom("box", fc, FOOT, "foot_dark")
-               + '  </link>\n')
+    out.append(
+        f'  <link name="{p}thigh">\n'
+        + inertial(m_thigh, (0, 0, -THIGH_L / 2), cyl_inertia(m_thigh, THIGH_R, THIGH_L))
+        + geom("cyl", (0, 0, -THIGH_L / 2), (THIGH_R, THIGH_L), "leg_blue", collision=False)
+        + geom("cyl", (0, 0, -THIGH_COLL_GAP - coll_len / 2), (THIGH_R, coll_len), visual=False)
+        + "  </link>\n"
+    )
+    out.append(
+        f'  <link name="{p}shank">\n'
+        + inertial(m_shank, (0, 0, -SHANK_L / 2), cyl_inertia(m_shank, SHANK_R, SHANK_L))
+        + geom("cyl", (0, 0, -SHANK_L / 2), (SHANK_R, SHANK_L), "leg_blue")
+        + "  </link>\n"
+    )
+    fc = (FOOT_X, -s * FOOT_MEDIAL, -FOOT[2] / 2)
+    out.append(
+        f'  <link name="{p}foot">\n'
+        + inertial(m_foot, fc, box_inertia(m_foot, *FOOT))
+        + geom("box", fc, FOOT, "foot_dark")
+        + "  </link>\n"
+    )
+
     def J(n, parent, child, xyz):
         lo, hi, eff, vel = LIM[n]
         return joint(p + n, parent, child, xyz, ax[n], lo, hi, eff, vel)
-    out.append(J("hip_yaw", "torso", f"{p}hip_yaw_link", (0, s*HIP_Y, hip_z)))
+
+    out.append(J("hip_yaw", "torso", f"{p}hip_yaw_link", (0, s * HIP_Y, hip_z)))
     out.append(J("hip_roll", f"{p}hip_yaw_link", f"{p}hip_roll_link", (0, 0, 0)))
     out.append(J("hip_pitch", f"{p}hip_roll_link", f"{p}thigh", (0, 0, 0)))
     out.append(J("knee_pitch", f"{p}thigh", f"{p}shank", (0, 0, -THIGH_L)))
     out.append(J("ankle_pitch", f"{p}shank", f"{p}foot", (0, 0, -SHANK_L)))
 out.append("</robot>\n")
 (HERE.parent / "biped.urdf").write_text("".join(out))
-print("masses", m_torso, m_thigh, m_shank, m_foot, "total",
-      m_torso + CAM_KG + 2*(2*HIP_LINK_KG + m_thigh + m_shank + m_foot))
+print(
+    "masses",
+    m_torso,
+    m_thigh,
+    m_shank,
+    m_foot,
+    "total",
+    m_torso + CAM_KG + 2 * (2 * HIP_LINK_KG + m_thigh + m_shank + m_foot),
+)
 print("radii", THIGH_R, SHANK_R)
