@@ -25,6 +25,7 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    rich_markup_mode=None,  # help texts show [brackets] literally: they name config keys
 )
 err = Console(stderr=True)
 out = Console(soft_wrap=True)
@@ -286,49 +287,25 @@ def execute(
     )
 
 
+def _opt(help: str, metavar: str | None = None):
+    """A Typer option with no default shown (its default is the config's or none)."""
+    return typer.Option(metavar=metavar, help=help, show_default=False)
+
+
 @app.command()
 def detect(
     ball: Ball = None,
     rotation: Rotation = 0.0,
-    scene: Annotated[
-        Path | None,
-        typer.Option(
-            metavar="PHOTO",
-            help="Your own scene image instead of a rendered one.",
-            show_default=False,
-        ),
-    ] = None,
-    reference: Annotated[
-        Path | None,
-        typer.Option(
-            metavar="BALL",
-            help="Reference image of the ball [default: the shipped rendered one].",
-            show_default=False,
-        ),
-    ] = None,
-    detector: Annotated[
-        str | None,
-        typer.Option(
-            help="orb, sift, or surf where the installed OpenCV has it [config vision.detector].",
-            show_default=False,
-        ),
-    ] = None,
-    camera_height: Annotated[
-        float | None,
-        typer.Option(
-            metavar="M",
-            help="Camera height above the ground (m), for metres from a photo.",
-            show_default=False,
-        ),
-    ] = None,
-    camera_pitch: Annotated[
-        float | None,
-        typer.Option(
-            metavar="DEG",
-            help="Camera pitch below the horizon (deg), for metres from a photo.",
-            show_default=False,
-        ),
-    ] = None,
+    scene: Annotated[Path | None, _opt("Your own scene image instead of a rendered one.",
+                                       "PHOTO")] = None,
+    reference: Annotated[Path | None, _opt("Reference image of the ball [default: the "
+                                           "shipped rendered one].", "BALL")] = None,
+    detector: Annotated[str | None, _opt("orb, sift, or surf where the installed OpenCV has "
+                                         "it [config vision.detector].")] = None,
+    camera_height: Annotated[float | None, _opt("Camera height above the ground (m), for "
+                                                "metres from a photo.", "M")] = None,
+    camera_pitch: Annotated[float | None, _opt("Camera pitch below the horizon (deg), for "
+                                               "metres from a photo.", "DEG")] = None,
     config: ConfigFile = None,
     results: Results = Path("results"),
     quiet: Quiet = False,

@@ -16,8 +16,8 @@ import pandas as pd
 from biped_cli.envs.base import PHYSICS_COLUMNS
 
 STEP_COLUMNS = (
-    "episode", "counted", "random", "action_index", "explored", "forced",
-    "state", "next_state", "reward", "epsilon", "dt_s", "goal",
+    "episode", "random", "action_index", "explored", "forced", "state", "next_state", "reward",
+    "counted", "epsilon", "dt_s", "goal",
 )  # fmt: skip
 TIMING_COLUMNS = ("dt_s", "time_s", "total_time_s")
 STEPS_CSV, EPISODES_CSV, QTABLES_CSV = "steps.csv", "episodes.csv", "q_tables.csv"
@@ -33,9 +33,12 @@ class StepLog:
     extras: dict[int, dict] = field(default_factory=dict)
     q_tables: list[np.ndarray] = field(default_factory=list)
 
-    def add(self, row: tuple, info: dict) -> None:
-        """Append one transition; keep the backend's extra columns when it reports any."""
-        self.rows.append(row)
+    def add(
+        self, head: tuple, counted: bool, epsilon: float, dt_s: float, goal: int, info: dict
+    ) -> None:
+        """Append one transition (``head`` = episode .. reward, as in STEP_COLUMNS); keep the
+        backend's extra columns when it reports any."""
+        self.rows.append((*head, counted, epsilon, dt_s, goal))
         if len(info) > 2:  # more than the base env's "forced" and "stable"
             self.extras[len(self.rows) - 1] = info
 
@@ -43,7 +46,8 @@ class StepLog:
         """Tables of steps, episodes and per-episode Q snapshots."""
         steps = pd.DataFrame(self.rows, columns=list(STEP_COLUMNS))
         steps.insert(1, "step", steps.groupby("episode").cumcount() + 1)
-        steps.insert(4, "action", np.asarray(self.actions)[steps["action_index"].to_numpy()])
+        at = steps.columns.get_loc("action_index")
+        steps.insert(at, "action", np.asarray(self.actions)[steps["action_index"].to_numpy()])
         steps["state_deg"] = self.grid_deg[steps["state"].to_numpy()]
         steps["next_state_deg"] = self.grid_deg[steps["next_state"].to_numpy()]
         steps["distance"] = steps["goal"] - steps["state"]

@@ -80,47 +80,16 @@ def learn(
             r = agent.draw()
             a, explored = agent.select(s, r, last)
             s2, reward, done, _, info = env.step(a)
+            head = (ep, r, a, explored, info["forced"], s, s2, reward)
             if done:  # the goal transition: no update, not counted (App. D)
-                log.add(
-                    (
-                        ep,
-                        False,
-                        r,
-                        a,
-                        explored,
-                        info["forced"],
-                        s,
-                        s2,
-                        reward,
-                        agent.epsilon,
-                        0.0,
-                        env.goal,
-                    ),
-                    info,
-                )
+                log.add(head, False, agent.epsilon, 0.0, env.goal, info)
                 successors[s] = s2
                 break
             agent.update(s, a, reward, s2)
             agent.decay()
             dt = clock() - t0
             elapsed += dt
-            log.add(
-                (
-                    ep,
-                    True,
-                    r,
-                    a,
-                    explored,
-                    info["forced"],
-                    s,
-                    s2,
-                    reward,
-                    agent.epsilon,
-                    dt,
-                    env.goal,
-                ),
-                info,
-            )
+            log.add(head, True, agent.epsilon, dt, env.goal, info)
             if s2 != s and info["stable"]:
                 successors[s] = s2
             s = s2
@@ -166,31 +135,13 @@ def execute(
             a = table.optimal_action[s]
             nxt = table.next_state[s]
             s2, reward, done, _, info = env.step(a) if nxt < 0 else env.step_to(nxt)
+            head = (ep, r, a, False, info["forced"], s, s2, reward)
             if done:
-                log.add(
-                    (
-                        ep,
-                        False,
-                        r,
-                        a,
-                        False,
-                        info["forced"],
-                        s,
-                        s2,
-                        reward,
-                        agent.epsilon,
-                        0.0,
-                        env.goal,
-                    ),
-                    info,
-                )
+                log.add(head, False, agent.epsilon, 0.0, env.goal, info)
                 break
             agent.decay()
             dt = clock() - t0
-            log.add(
-                (ep, True, r, a, False, info["forced"], s, s2, reward, agent.epsilon, dt, env.goal),
-                info,
-            )
+            log.add(head, True, agent.epsilon, dt, env.goal, info)
             s = s2
             if agent.exhausted:
                 break

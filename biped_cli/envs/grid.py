@@ -10,12 +10,17 @@ from biped_cli.envs.base import JointEnv, Move
 class GridJointEnv(JointEnv):
     """Thesis grid backend (digest §4): a commanded index is always the reached index."""
 
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        # one immutable Move per state, built once: the step loop is the hot path
+        self._moves = tuple(Move(i) for i in range(self.n_states))
+
     def _on_reset(self, start: int) -> None:
         """Nothing to move: the grid state is the index itself."""
 
     def _drive(self, state: int, target: int) -> Move:
         """The MATLAB code moves the joint exactly to the commanded grid angle."""
-        return Move(target)
+        return self._moves[target]
 
 
 def grid_deg(start_deg: float, goal_deg: float, states: int) -> np.ndarray:
