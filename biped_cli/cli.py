@@ -358,6 +358,21 @@ def detect(
     out.print(f"wrote {folder}")
 
 
+@app.command()
+def gait(
+    out_file: Annotated[Path, typer.Option("--out", metavar="FILE", help="PNG to write.")] = Path(
+        "results/gait_trajectory.png"
+    ),
+) -> None:
+    """Plot the thesis gait: hip, knee, ankle over one 0.8 s period with their 7 waypoints."""
+    from biped_cli.gait import THESIS_GAIT
+    from biped_cli.gait_plot import plot_gait
+    from biped_cli.runfolder import ensure_writable
+
+    ensure_writable(out_file.parent)
+    out.print(f"wrote {plot_gait(THESIS_GAIT, out_file)}")
+
+
 @app.command("config")
 def show_config(config: ConfigFile = None) -> None:
     """Print the resolved configuration as commented YAML (defaults < FILE)."""

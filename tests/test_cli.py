@@ -196,3 +196,46 @@ def test_outputs_are_readable_files(cli, tmp_path):
     cli("learn", "--joint", "ankle", "--strides", "2", "--results", res, "-q", "--backend", "grid")
     for p in only_folder(res).iterdir():
         assert os.stat(p).st_mode & 0o044, p  # not left with mkstemp's 0600
+
+
+def test_real_ctrl_c_during_a_physics_run_leaves_nothing(tmp_path):
+    """SIGINT to a real `biped learn` process: exit 130, no run folder, no temp folder, no store."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    res = tmp_path / "r"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "biped_cli", "learn", "--joint", "hip", "--strides", "200",
+         "--backend", "pybullet", "--results", str(res), "-q"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    time.sleep(4.0)  # imports done, the physics loop running
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert err.strip() == "biped: interrupted; no partial outputs were kept"
+    assert list(res.iterdir()) == []  # the probe-checked folder exists, and nothing is in it
+
+
+def test_missing_urdf_is_one_line(cli, tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(f"physics: {{urdf: {tmp_path / 'nope.urdf'}}}\n")
+    code, _, err = cli("learn", "--joint", "hip", "--strides", "2", "--config", cfg,
+                       "--results", tmp_path / "r", "--backend", "pybullet")
+    assert code == 5 and "nope.urdf" in err and err.count("\n") == 1
+
+
+def test_joint_the_urdf_lacks_is_one_line(cli, tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("joints: {hip: {urdf_joint: hip_twist}}\n")
+    code, _, err = cli("learn", "--joint", "hip", "--strides", "2", "--config", cfg,
+                       "--results", tmp_path / "r", "--backend", "pybullet")
+    assert code == 5 and "left_hip_twist" in err and err.count("\n") == 1
+
+
+def test_gait_command_writes_the_plot(cli, tmp_path):
+    code, out, _ = cli("gait", "--out", tmp_path / "g" / "gait.png")
+    assert code == 0 and "gait.png" in out
+    assert (tmp_path / "g" / "gait.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
