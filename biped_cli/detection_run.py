@@ -186,7 +186,14 @@ def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
         height, width = scene_img.shape[:2]
         scene_name = f"rendered ball x={ball_xy[0]:.2f} y={ball_xy[1]:.2f} rot={rotation_deg:g}"
     det = vision.detect(reference, scene_img, cfg)
-    loc = None if det is None else _localize(cfg, det, shot, view, proj, width, height)
+    if det is None:
+        loc = None
+    elif scene_path is not None and not camera_params:
+        # a photo from an unknown camera: pixels only; metres would be a guess
+        loc = {"method": "pixels only (give the camera height and pitch for metres)",
+               "world_xyz_m": None, "distance_m": None, "bottom_left_world_xy_m": None}
+    else:
+        loc = _localize(cfg, det, shot, view, proj, width, height)
     world = None if loc is None else loc["world_xyz_m"]
     summary = {
         "scene": scene_name, "found": det is not None, "detector": cfg.detector,

@@ -78,3 +78,20 @@ def test_detect_unreadable_photo(cli, tmp_path):
     bad.write_text("not an image")
     code, _, err = cli("detect", "--scene", bad, "--results", tmp_path)
     assert code == 2 and "cannot be read" in err and err.count("\n") == 1
+
+
+def test_photo_gives_pixels_only_unless_camera_is_given(cli, tmp_path):
+    assert cli("detect", "--ball", "1.4", "-0.2", "--results", tmp_path)[0] == 0
+    photo = tmp_path / "detect-ball-x1.40-y-0.20-r0" / "scene.png"
+    code, out, err = cli("detect", "--scene", photo, "--results", tmp_path / "p")
+    assert code == 0, err
+    assert "centre at pixel" in out and "world position" not in out
+    summary = json.loads((tmp_path / "p" / "detect-scene" / "detection.json").read_text())
+    assert summary["localization"]["world_xyz_m"] is None and summary["scenario"] is None
+    # the URDF torso camera: 1.01 m above the ground, 0.09 m ahead, pitched 45 deg down
+    code, out, err = cli("detect", "--scene", photo, "--camera-height", "1.01",
+                         "--camera-pitch", "45", "--results", tmp_path / "m")
+    assert code == 0, err
+    world = json.loads((tmp_path / "m" / "detect-scene" / "detection.json").read_text())
+    x, y, _ = world["localization"]["world_xyz_m"]
+    assert abs(x - 1.4) < 0.12 and abs(y + 0.2) < 0.05  # forward offset not given: 0.08 default
