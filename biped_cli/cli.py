@@ -419,7 +419,7 @@ def main(argv: list[str] | None = None) -> int:
     return int(code or 0)
 
 
-# -- reproduce / report (issue 5) -------------------------------------------------------
+# -- reproduce / report --------------------------------------------------------------
 ReportOut = Annotated[
     Path | None,
     typer.Option(
@@ -437,7 +437,7 @@ def reproduce(
         int, typer.Option(min=1, metavar="K", help="Seeds per cell of the forgetting study.")
     ] = 30,
     study: Annotated[
-        str, typer.Option(help="all, thesis (the chapter-9 grid) or forgetting (issue 5).")
+        str, typer.Option(help="all, thesis (the chapter-9 grid) or forgetting (does forgetting help?).")
     ] = "all",
     backend: Backend = None,
     config: ConfigFile = None,

@@ -39,7 +39,7 @@ class RunConfig:
 
     seed: int = _f(0, "seed of every random draw in a run (SeedSequence root)")
     backend: str = _f("pybullet", "environment backend: pybullet (URDF biped physics) or grid "
-                      "(the exact replica of the thesis code)", "design card; issue 3")
+                      "(the exact replica of the thesis code)", "design card; README Physics")
     scenario: str = _f("default", "lookup-store scenario key (the ball position, thesis 9.3.1)")
     leg: str = _f("left", "leg whose joints learn first (thesis 9.3: left, then right)")
 
@@ -51,7 +51,7 @@ class AgentConfig:
     variant: str = _f(
         "thesis",
         "thesis (faithful), standard (constant epsilon, random ties) or value-decay",
-        "digest §4; issue 5 for the other variants",
+        "digest §4; README Does forgetting help? for the others",
     )
     alpha: float = _f(
         0.99,
@@ -66,7 +66,7 @@ class AgentConfig:
     random_high: float = _f(1.0, "upper bound of the per-step random number r", "9.1.1 Case II")
     exploit_last_episode: bool = _f(True, "the last episode always exploits", "App. D")
     value_decay: float = _f(
-        0.9, "value-decay variant: Q *= this between episodes", "Yen & Hickey 2004 (issue 5)"
+        0.9, "value-decay variant: Q *= this between episodes", "Yen & Hickey 2004; README Does forgetting help?"
     )
 
 
@@ -88,7 +88,7 @@ class TaskConfig:
     goal_shift: tuple[int, int] | None = _f(
         None,
         "dynamic scenario: [episode, 1-based goal state] from that episode on (null: off)",
-        "issue 5 (the thesis's motivation for forgetting)",
+        "beyond the thesis: its motivation for forgetting (7.8)",
     )
     execution_start: tuple[int, int] = _f(
         (1, 18),

@@ -1,11 +1,11 @@
 # biped configuration. Every value: what it is; [where the default comes from].
 run:
   seed: 0  # seed of every random draw in a run (SeedSequence root) [our choice]
-  backend: pybullet  # environment backend: pybullet (URDF biped physics) or grid (the exact replica of the thesis code) [design card; issue 3]
+  backend: pybullet  # environment backend: pybullet (URDF biped physics) or grid (the exact replica of the thesis code) [design card; README Physics]
   scenario: default  # lookup-store scenario key (the ball position, thesis 9.3.1) [our choice]
   leg: left  # leg whose joints learn first (thesis 9.3: left, then right) [our choice]
 agent:
-  variant: thesis  # thesis (faithful), standard (constant epsilon, random ties) or value-decay [digest §4; issue 5 for the other variants]
+  variant: thesis  # thesis (faithful), standard (constant epsilon, random ties) or value-decay [digest §4; README Does forgetting help? for the others]
   alpha: 0.99  # learning rate (the code's value; the text also says 0.9, 0.5) [App. D QLearn_episodic_*.m, digest §4]
   gamma: 0.9  # discount factor [App. D]
   epsilon: 0.5  # exploration threshold, reset at each episode start [App. D]
@@ -14,12 +14,12 @@ agent:
   random_low: 0.0  # lower bound of the per-step random number r [9.1.1 Case II]
   random_high: 1.0  # upper bound of the per-step random number r [9.1.1 Case II]
   exploit_last_episode: true  # the last episode always exploits [App. D]
-  value_decay: 0.9  # value-decay variant: Q *= this between episodes [Yen & Hickey 2004 (issue 5)]
+  value_decay: 0.9  # value-decay variant: Q *= this between episodes [Yen & Hickey 2004; README Does forgetting help?]
 task:
   actions: [0, 1]  # action values, grid steps per action [App. D; 9.1.1 Case III drops 0]
   stay_limit: 3  # consecutive stays that force one step forward (null: off) [App. D QLearn_episodic_*.m]
   reward_rate: null  # reward = exp(-rate*distance); null reuses agent.alpha [App. D (the code reuses learnRate)]
-  goal_shift: null  # dynamic scenario: [episode, 1-based goal state] from that episode on (null: off) [issue 5 (the thesis's motivation for forgetting)]
+  goal_shift: null  # dynamic scenario: [episode, 1-based goal state] from that episode on (null: off) [beyond the thesis: its motivation for forgetting (7.8)]
   execution_start: [1, 18]  # execution start index range, 1-based inclusive [App. D QLearn_execution_*.m, 9.3.3]
 joints:  # learning grid per joint; urdf_joint is prefixed with the leg [App. D, digest §2]
   hip: {goal_deg: 45.0, start_deg: -45.0, states: 21, urdf_joint: hip_pitch}
