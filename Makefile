@@ -21,7 +21,7 @@ test: $(STAMP)
 	$(BIN)/python -m pytest
 
 lint: $(STAMP)
-	$(BIN)/ruff check biped_cli tests benchmarks
+	$(BIN)/ruff check biped_cli tests benchmarks urdf
 
 ## bench: print the speed figures quoted in the README
 bench: $(STAMP)

@@ -1,6 +1,7 @@
 """The thesis bands on the PyBullet backend over many seeds, beside the grid replica.
 
     python benchmarks/physics_bands.py [--seeds 10] [--strides 200] [--jobs 2]
+        [--config configs/ablation_no_zmp.yaml] [--joints hip,knee,ankle]
 
 For each joint and seed: learn then execute on physics, and the same on the grid. Prints the
 episode-1 median, the mean over episodes 11..N, the execution range, the falls, the largest
@@ -20,11 +21,11 @@ from biped_cli.config import resolve
 from biped_cli.experiment import simulate
 
 
-def one(joint: str, seed: int, strides: int) -> dict:
+def one(joint: str, seed: int, strides: int, config: str | None) -> dict:
     """Both backends for one joint and seed."""
     out = {"joint": joint, "seed": seed}
     for backend in ("pybullet", "grid"):
-        cfg = resolve(None, {"run": {"backend": backend, "seed": seed}})
+        cfg = resolve(config, {"run": {"backend": backend, "seed": seed}})
         t0 = time.perf_counter()
         rec, table, _ = simulate(cfg, joint, "learning", strides)
         ex, _, _ = simulate(cfg, joint, "execution", strides, table)
@@ -38,6 +39,7 @@ def one(joint: str, seed: int, strides: int) -> dict:
         if backend == "pybullet":
             steps = rec.steps
             out["falls"] = int((~steps["stable"].astype(bool)).sum())
+            out["moves"] = len(steps)
             out["gap_deg"] = float((steps["measured_deg"] - steps["commanded_deg"]).abs().max())
     out["same"] = np.array_equal(out["pybullet"].pop("key"), out["grid"].pop("key"))
     return out
@@ -48,17 +50,18 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--strides", type=int, default=200)
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--config", help="YAML layered over the defaults, e.g. an ablation")
+    ap.add_argument("--joints", default="hip,knee,ankle")
     args = ap.parse_args()
+    joints = args.joints.split(",")
     rows = Parallel(n_jobs=args.jobs)(
-        delayed(one)(j, s, args.strides)
-        for j in ("hip", "knee", "ankle")
-        for s in range(args.seeds)
+        delayed(one)(j, s, args.strides, args.config) for j in joints for s in range(args.seeds)
     )
     print(
-        f"{args.seeds} seeds, {args.strides} strides; bands: episode-1 median 40-50, "
-        "mean of episodes 11..N 21-26, execution 2-19"
+        f"{args.seeds} seeds, {args.strides} strides, config {args.config or 'default'}; "
+        "bands: episode-1 median 40-50, mean of episodes 11..N 21-26, execution 2-19"
     )
-    for joint in ("hip", "knee", "ankle"):
+    for joint in joints:
         rs = [r for r in rows if r["joint"] == joint]
         for backend in ("pybullet", "grid"):
             b = [r[backend] for r in rs]
@@ -69,7 +72,8 @@ def main() -> None:
                 f"  median run {np.median([x['seconds'] for x in b]):.1f} s"
             )
         print(
-            f"{joint:5s} falls {sum(r['falls'] for r in rs)}, max |measured-commanded| "
+            f"{joint:5s} falls {sum(r['falls'] for r in rs)} in "
+            f"{sum(r['moves'] for r in rs)} moves, max |measured-commanded| "
             f"{max(r['gap_deg'] for r in rs):.3f} deg, physics records equal grid records in "
             f"{sum(r['same'] for r in rs)}/{len(rs)} seeds"
         )

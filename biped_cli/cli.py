@@ -437,7 +437,8 @@ def reproduce(
         int, typer.Option(min=1, metavar="K", help="Seeds per cell of the forgetting study.")
     ] = 30,
     study: Annotated[
-        str, typer.Option(help="all, thesis (the chapter-9 grid) or forgetting (does forgetting help?).")
+        str,
+        typer.Option(help="all, thesis (the chapter-9 grid) or forgetting (the agent variants)."),
     ] = "all",
     backend: Backend = None,
     config: ConfigFile = None,

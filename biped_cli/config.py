@@ -66,7 +66,9 @@ class AgentConfig:
     random_high: float = _f(1.0, "upper bound of the per-step random number r", "9.1.1 Case II")
     exploit_last_episode: bool = _f(True, "the last episode always exploits", "App. D")
     value_decay: float = _f(
-        0.9, "value-decay variant: Q *= this between episodes", "Yen & Hickey 2004; README Does forgetting help?"
+        0.9,
+        "value-decay variant: Q *= this between episodes",
+        "Yen & Hickey 2004; README Does forgetting help?",
     )
 
 
