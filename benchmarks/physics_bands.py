@@ -18,6 +18,7 @@ import numpy as np
 from joblib import Parallel, delayed
 
 from biped_cli.config import resolve
+from biped_cli.errors import ModelError
 from biped_cli.experiment import simulate
 
 
@@ -28,11 +29,16 @@ def one(joint: str, seed: int, strides: int, config: str | None) -> dict:
         cfg = resolve(config, {"run": {"backend": backend, "seed": seed}})
         t0 = time.perf_counter()
         rec, table, _ = simulate(cfg, joint, "learning", strides)
-        ex, _, _ = simulate(cfg, joint, "execution", strides, table)
+        try:
+            ex, _, _ = simulate(cfg, joint, "execution", strides, table)
+            it = ex.episodes["iterations"]
+            exec_range = (int(it.min()), int(it.max()))
+        except ModelError:  # an execution start the robot cannot reach without falling
+            exec_range = None
         out[backend] = {
             "first": int(rec.episodes["iterations"].iloc[0]),
             "later": float(rec.episodes["iterations"].iloc[10:].mean()),
-            "exec": (int(ex.episodes["iterations"].min()), int(ex.episodes["iterations"].max())),
+            "exec": exec_range,
             "seconds": time.perf_counter() - t0,
             "key": rec.steps[["episode", "state", "next_state", "action"]].to_numpy(),
         }
@@ -43,6 +49,14 @@ def one(joint: str, seed: int, strides: int, config: str | None) -> dict:
             out["gap_deg"] = float((steps["measured_deg"] - steps["commanded_deg"]).abs().max())
     out["same"] = np.array_equal(out["pybullet"].pop("key"), out["grid"].pop("key"))
     return out
+
+
+def _exec_range(runs: list[dict]) -> str:
+    ok = [x["exec"] for x in runs if x["exec"] is not None]
+    text = f"{min(e[0] for e in ok)}-{max(e[1] for e in ok)}" if ok else "-"
+    if len(ok) < len(runs):
+        text += f" ({len(runs) - len(ok)} of {len(runs)} seeds: a start state falls)"
+    return text
 
 
 def main() -> None:
@@ -68,7 +82,7 @@ def main() -> None:
             print(
                 f"{joint:5s} {backend:8s} episode-1 median {np.median([x['first'] for x in b]):.1f}"
                 f"  later mean {min(x['later'] for x in b):.2f}-{max(x['later'] for x in b):.2f}"
-                f"  execution {min(x['exec'][0] for x in b)}-{max(x['exec'][1] for x in b)}"
+                f"  execution {_exec_range(b)}"
                 f"  median run {np.median([x['seconds'] for x in b]):.1f} s"
             )
         print(

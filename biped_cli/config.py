@@ -87,6 +87,11 @@ class TaskConfig:
         "reward = exp(-rate*distance); null reuses agent.alpha",
         "App. D (the code reuses learnRate)",
     )
+    goal: int | None = _f(
+        None,
+        "1-based goal state a run starts with (null: the last grid state, as the thesis)",
+        "App. D (the last state); other goals are beyond the thesis",
+    )
     goal_shift: tuple[int, int] | None = _f(
         None,
         "dynamic scenario: [episode, 1-based goal state] from that episode on (null: off)",
@@ -250,6 +255,18 @@ def _build_joints(data: Any, base: dict[str, JointConfig], where: str) -> dict[s
     return joints
 
 
+def goal_at(task: TaskConfig, episode: int, n_states: int) -> int:
+    """The 1-based goal state of learning episode ``episode`` (``task.goal``, ``goal_shift``)."""
+    if task.goal_shift is not None and episode >= task.goal_shift[0]:
+        return task.goal_shift[1]
+    return n_states if task.goal is None else task.goal
+
+
+def final_goal(task: TaskConfig, n_states: int) -> int:
+    """The 1-based goal a run ends with: what its stored table leads to in execution."""
+    return task.goal_shift[1] if task.goal_shift is not None else goal_at(task, 1, n_states)
+
+
 def validate(cfg: Config) -> Config:
     """Raise ``ConfigError`` naming the first out-of-range value."""
     problems: list[str] = []
@@ -305,11 +322,15 @@ def validate(cfg: Config) -> Config:
             problems.append(f"joints.{name}.states must be >= 2, got {j.states}")
         if j.start_deg == j.goal_deg:
             problems.append(f"joints.{name}: start_deg and goal_deg must differ")
+        if t.goal is not None and not 2 <= t.goal <= j.states:
+            problems.append(f"task.goal must be in 2..{j.states} for joint {name}, got {t.goal}")
+            continue
         lo, hi = t.execution_start
-        if not 1 <= lo <= hi <= j.states - 1:
+        final = final_goal(t, j.states)
+        if not 1 <= lo <= hi <= final - 1:
             problems.append(
-                f"task.execution_start must satisfy 1 <= low <= high <= {j.states - 1} "
-                f"(states - 1 of joint {name}), got [{lo}, {hi}]"
+                f"task.execution_start must satisfy 1 <= low <= high <= {final - 1} "
+                f"(below the goal state {final} of joint {name}), got [{lo}, {hi}]"
             )
     problems += cfg.physics.validate() + cfg.vision.validate()
     if problems:

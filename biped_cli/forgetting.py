@@ -1,10 +1,13 @@
-"""The forgetting study (issue 5): does the thesis's "forgetting mechanism" help?
+"""The forgetting study: does the thesis's "forgetting mechanism" help?
 
 Three agent variants (``agent.variant``): ``thesis`` (epsilon reset every episode and decayed
 per step, the thesis's "forgetting"), ``standard`` (constant epsilon, random ties) and
 ``value-decay`` (Q <- value_decay * Q between episodes, the forgetting of Yen & Hickey 2004).
-Two scenarios: ``static`` (the thesis's task) and ``dynamic`` (``task.goal_shift``: from a given
-episode on the goal is an earlier grid state, so what was learned before is outdated).
+Three scenarios: ``static`` (the thesis's task), and two dynamic ones in which the goal moves at
+a given episode (``task.goal``, ``task.goal_shift``), so that what was learned before is
+outdated: ``goal-nearer`` (from the last grid state to the middle one: the new goal lies on the
+learned path) and ``goal-farther`` (from the middle state to the last: the states past the old
+goal are unknown, and the learned values around the old goal mislead).
 
 Measure: iterations-to-converge. A run has *converged* at the first episode e (counted from the
 scenario's last goal change: episode 1, or the shift episode) such that episodes e..e+W-1 all
@@ -12,9 +15,10 @@ take at most ``min_iterations + slack`` counted steps, where ``min_iterations`` 
 possible for the active goal (goal index - 1; 19 for the thesis grid) and slack = 6 makes the
 thesis grid's bound 25, the top of the thesis's "settled" range 21-25 (9.4.3). Runs that never
 converge get the number of episodes left plus one (censored), and are counted separately.
-A second measure, mean iterations per episode over the same episodes, shows the cost of
-exploration once converged. Variants are compared pairwise per scenario and measure with a
-two-sided Mann-Whitney U test, Holm-corrected over all tests.
+Two more measures over the same episodes: the mean iterations of the first W episodes (the
+immediate cost of a new or changed task: what outdated knowledge costs) and the mean iterations
+per episode (the cost of exploration once converged). Variants are compared pairwise per
+scenario and measure with a two-sided Mann-Whitney U test, Holm-corrected over all tests.
 """
 
 from __future__ import annotations
@@ -27,9 +31,14 @@ import numpy as np
 
 from biped_cli.config import AGENT_VARIANTS, Config, validate
 
-SCENARIOS = ("static", "dynamic")
+SCENARIOS = ("static", "goal-nearer", "goal-farther")
+SCENARIO_NOTES = {
+    "goal-nearer": "the new goal lies on the learned path",
+    "goal-farther": "the states past the old goal are unknown and the old values mislead",
+}
 MEASURES = {
     "converge": "episodes to converge",
+    "early": "mean iterations of the first episodes",
     "mean": "mean iterations per episode",
 }
 
@@ -40,28 +49,56 @@ class StudyDesign:
 
     joint: str = "hip"
     episodes: int = 200
-    shift_episode: int = 101  # dynamic: goal moves here (100 episodes before, 100 after)
-    shift_goal: int = 11  # 1-based grid state: the middle of the 21-state grid
+    shift_episode: int = 101  # dynamic: the goal moves here (100 episodes before, 100 after)
+    middle_goal: int = 11  # 1-based grid state: the middle of the 21-state grid
     variants: tuple[str, ...] = AGENT_VARIANTS
     scenarios: tuple[str, ...] = SCENARIOS
     window: int = 5
     slack: int = 6
     alpha: float = 0.05
 
-    def goal_shift(self, scenario: str) -> tuple[int, int] | None:
-        """``task.goal_shift`` of a scenario (None for static)."""
-        return (self.shift_episode, self.shift_goal) if scenario == "dynamic" else None
+    def goals(self, scenario: str, n_states: int) -> tuple[int | None, tuple[int, int] | None]:
+        """(``task.goal``, ``task.goal_shift``) of a scenario, 1-based states."""
+        if scenario == "static":
+            return None, None
+        if scenario == "goal-nearer":
+            return None, (self.shift_episode, self.middle_goal)
+        if scenario == "goal-farther":
+            return self.middle_goal, (self.shift_episode, n_states)
+        raise ValueError(f"unknown scenario {scenario!r}; choose one of {', '.join(SCENARIOS)}")
+
+    def measured(self, scenario: str, n_states: int) -> tuple[int, int]:
+        """(first episode measured, 1-based goal then): from episode 1 or from the shift."""
+        goal, shift = self.goals(scenario, n_states)
+        return (1, goal or n_states) if shift is None else shift
+
+    def title(self, scenario: str, n_states: int) -> str:
+        """A scenario in words, for figures and the report."""
+        goal, shift = self.goals(scenario, n_states)
+        if shift is None:
+            return f"{scenario} (the thesis task)"
+        return f"{scenario}: goal {goal or n_states} -> {shift[1]} at episode {shift[0]}"
 
 
 def study_config(config: Config, design: StudyDesign, variant: str, scenario: str) -> Config:
-    """``config`` with the variant and the scenario's goal shift set, on the grid backend.
+    """``config`` with the variant and the scenario's goals set, on the grid backend.
 
     The study is about the agent: on this robot the physics backend reaches every commanded
     grid state without a fall (README, "Physics"), so its learning records equal the grid's,
-    and the grid runs the 180 study runs about a thousand times faster.
+    and the grid runs the study's runs about a thousand times faster. Execution starts are
+    kept below the final goal.
     """
+    n_states = config.joints[design.joint].states
+    goal, shift = design.goals(scenario, n_states)
+    final = shift[1] if shift else (goal or n_states)
+    lo, hi = config.task.execution_start
     agent = dataclasses.replace(config.agent, variant=variant)
-    task = dataclasses.replace(config.task, goal_shift=design.goal_shift(scenario))
+    task = dataclasses.replace(
+        config.task,
+        goal=goal,
+        goal_shift=shift,
+        execution_start=(min(lo, final - 1), min(hi, final - 1)),
+    )
     run = dataclasses.replace(config.run, backend="grid")
     return validate(dataclasses.replace(config, agent=agent, task=task, run=run))
 
@@ -93,12 +130,11 @@ def run_measures(
     iterations: np.ndarray, n_states: int, scenario: str, design: StudyDesign
 ) -> tuple[dict[str, float], bool]:
     """The study's measures of one run (static: from episode 1; dynamic: from the shift)."""
-    start, goal = (
-        (design.shift_episode, design.shift_goal) if scenario == "dynamic" else (1, n_states)
-    )
+    start, goal = design.measured(scenario, n_states)
     episodes, converged = convergence(iterations, goal, start, design)
-    mean = float(np.mean(np.asarray(iterations)[start - 1 :]))
-    return {"converge": float(episodes), "mean": mean}, converged
+    it = np.asarray(iterations)[start - 1 :]
+    early = float(np.mean(it[: design.window]))
+    return {"converge": float(episodes), "early": early, "mean": float(np.mean(it))}, converged
 
 
 @dataclass(frozen=True)

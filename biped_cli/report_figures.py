@@ -205,7 +205,7 @@ class FigureWriter:
         )
 
     def forgetting(self, design: StudyDesign) -> Figure | None:
-        """Learning curves of the three agent variants, static and dynamic scenario."""
+        """Learning curves of the agent variants, one panel per scenario."""
         cells = {
             (v, s): self.rs.matrix(design.joint, "learning", design.episodes, "iterations", v, s)
             for v in design.variants
@@ -220,13 +220,10 @@ class FigureWriter:
         for ax, scenario in zip(axes, design.scenarios):
             for v in design.variants:
                 band_line(ax, cells[(v, scenario)], v, VARIANT_COLOR.get(v, "k"))
-            if scenario == "dynamic":
+            n_states = self.rs.config.joints[design.joint].states
+            if design.goals(scenario, n_states)[1] is not None:
                 ax.axvline(design.shift_episode, color="k", linestyle=":", linewidth=1)
-                ax.set_title(
-                    f"dynamic: goal -> state {design.shift_goal} at episode {design.shift_episode}"
-                )
-            else:
-                ax.set_title("static (the thesis task)")
+            ax.set_title(design.title(scenario, n_states), fontsize=9)
             ax.set_xlabel("Episode")
             ax.set_ylabel("Iterations")
             ax.legend(fontsize=7)

@@ -6,7 +6,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from biped_cli.forgetting import MEASURES, Comparison, compare_variants, run_measures
+from biped_cli.forgetting import (
+    MEASURES,
+    SCENARIO_NOTES,
+    Comparison,
+    compare_variants,
+    run_measures,
+)
 from biped_cli.report_compare import fmt
 from biped_cli.report_data import ResultSet
 from biped_cli.report_doc import Block, Figure, Heading, Para, Table
@@ -43,21 +49,29 @@ def _method(rs: ResultSet, res: StudyResult) -> Para:
     d = rs.design
     n = min(len(v) for v in res.measures.values())
     n_states = rs.config.joints[d.joint].states
+    scenarios = "; ".join(design_line(d, sc, n_states) for sc in d.scenarios)
     return Para(
         f"Variants `thesis` (epsilon reset each episode, decayed per step), `standard` "
         f"(constant epsilon, random ties) and `value-decay` "
         f"(Q <- {rs.config.agent.value_decay} x Q between episodes); {d.joint}, "
-        f"{d.episodes} learning episodes, {n} seeds per cell or more. Static: the thesis task. "
-        f"Dynamic: from episode {d.shift_episode} the goal is grid state {d.shift_goal} "
-        f"instead of {n_states}. Measures, counted from episode 1 (static) or from the shift "
-        f"(dynamic): (1) episodes to converge, where converged = the first of {d.window} "
-        f"consecutive episodes that each take at most the fewest possible iterations + "
-        f"{d.slack} ({n_states - 2 + d.slack} for the thesis grid's goal, "
-        f"{d.shift_goal - 2 + d.slack} for the shifted one); runs that never converge count "
-        f"as the episodes left + 1; (2) mean iterations per episode. Test: two-sided "
+        f"{d.episodes} learning episodes, {n} seeds per cell or more. Scenarios: {scenarios}. "
+        f"Measures, counted from episode 1 (static) or from the goal's move: (1) episodes to "
+        f"converge, where converged = the first of {d.window} consecutive episodes that each "
+        f"take at most the fewest possible iterations + {d.slack} "
+        f"({n_states - 2 + d.slack} for the last grid state as goal, "
+        f"{d.middle_goal - 2 + d.slack} for the middle one); runs that never converge count "
+        f"as the episodes left + 1; (2) mean iterations of the first {d.window} episodes (what "
+        f"a new or changed task costs at once: the cost of outdated knowledge); (3) mean "
+        f"iterations per episode. Test: two-sided "
         f"Mann-Whitney U for every pair of variants, per scenario and measure, Holm-corrected "
         f"over all {len(res.tests)} tests, significant at {d.alpha}."
     )
+
+
+def design_line(d, scenario: str, n_states: int) -> str:
+    """One scenario in words, with what makes it a test of forgetting."""
+    note = SCENARIO_NOTES.get(scenario)
+    return d.title(scenario, n_states) + (f" ({note})" if note else "")
 
 
 def _cells(rs: ResultSet, res: StudyResult) -> Table:

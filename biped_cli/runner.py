@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from biped_cli.agent import QAgent
-from biped_cli.config import Config
+from biped_cli.config import Config, final_goal, goal_at
 from biped_cli.envs import JointEnv
 from biped_cli.lookup import LookupTable, from_learning
 from biped_cli.records import RunRecords, StepLog
@@ -67,11 +67,11 @@ def learn(
     log = StepLog(env.grid_deg, env.actions)
     successors: dict[int, int] = {}
     env.reset(seed=int(rngs.env.integers(2**31)))
-    shift = config.task.goal_shift
     for ep in range(1, episodes + 1):
         last = ep == episodes
-        if shift is not None and ep == shift[0]:
-            env.set_goal(shift[1] - 1)  # the dynamic scenario: old knowledge becomes outdated
+        goal = goal_at(config.task, ep, env.n_states) - 1
+        if goal != env.goal:  # task.goal; the dynamic scenario: old knowledge becomes outdated
+            env.set_goal(goal)
         s, _ = env.reset(options={"start": 0})
         agent.begin_episode()
         elapsed = 0.0
@@ -124,6 +124,7 @@ def execute(
     agent.load(table.q)
     lo, hi = config.task.execution_start
     log = StepLog(env.grid_deg, env.actions)
+    env.set_goal(final_goal(config.task, env.n_states) - 1)
     env.reset(seed=int(rngs.env.integers(2**31)))
     for ep in range(1, episodes + 1):
         start = int(rngs.starts.integers(lo, hi + 1)) - 1

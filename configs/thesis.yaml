@@ -19,6 +19,7 @@ task:
   actions: [0, 1]  # action values, grid steps per action [App. D; 9.1.1 Case III drops 0]
   stay_limit: 3  # consecutive stays that force one step forward (null: off) [App. D QLearn_episodic_*.m]
   reward_rate: null  # reward = exp(-rate*distance); null reuses agent.alpha [App. D (the code reuses learnRate)]
+  goal: null  # 1-based goal state a run starts with (null: the last grid state, as the thesis) [App. D (the last state); other goals are beyond the thesis]
   goal_shift: null  # dynamic scenario: [episode, 1-based goal state] from that episode on (null: off) [beyond the thesis: its motivation for forgetting (7.8)]
   execution_start: [1, 18]  # execution start index range, 1-based inclusive [App. D QLearn_execution_*.m, 9.3.3]
 joints:  # learning grid per joint; urdf_joint is prefixed with the leg [App. D, digest §2]

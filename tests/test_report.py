@@ -8,7 +8,14 @@ from matplotlib.image import imread
 from openpyxl import load_workbook
 
 from biped_cli.config import resolve
-from biped_cli.forgetting import StudyDesign, episodes_to_converge, holm, run_measures
+from biped_cli.experiment import simulate
+from biped_cli.forgetting import (
+    StudyDesign,
+    episodes_to_converge,
+    holm,
+    run_measures,
+    study_config,
+)
 from biped_cli.report import REPORT_HTML, REPORT_MD, SUMMARY_XLSX, NoRunsError, build_report
 from biped_cli.report_compare import printed_precision, thesis_values
 from biped_cli.report_data import bootstrap_band
@@ -147,26 +154,53 @@ def test_holm_by_hand():
 
 def test_study_design_defaults_match_the_docs():
     d = StudyDesign()
-    assert d.goal_shift("dynamic") == (101, 11) and d.goal_shift("static") is None
+    assert d.goals("static", 21) == (None, None)
+    assert d.goals("goal-nearer", 21) == (None, (101, 11))
+    assert d.goals("goal-farther", 21) == (11, (101, 21))
+    with pytest.raises(ValueError, match="unknown scenario"):
+        d.goals("dynamic", 21)
+
+
+def test_study_config_sets_the_goals_and_keeps_execution_below_the_final_goal():
+    d = StudyDesign()
+    near = study_config(resolve(None), d, "standard", "goal-nearer")
+    assert near.task.goal_shift == (101, 11) and near.task.execution_start == (1, 10)
+    assert near.agent.variant == "standard" and near.run.backend == "grid"
+    far = study_config(resolve(None), d, "thesis", "goal-farther")
+    assert far.task.goal == 11 and far.task.goal_shift == (101, 21)
+    assert far.task.execution_start == (1, 18)
+
+
+def test_goal_farther_learns_the_middle_goal_first_then_the_last(tmp_path):
+    cfg = study_config(resolve(None), StudyDesign(shift_episode=4), "thesis", "goal-farther")
+    rec, _, _ = simulate(cfg, "hip", "learning", 6)
+    goals = rec.steps.groupby("episode")["goal"].first().tolist()
+    assert goals == [10, 10, 10, 20, 20, 20]  # 0-based: state 11, then state 21
+    assert rec.episodes["reached_goal"].all()
 
 
 def test_run_measures_count_from_the_shift():
-    d = StudyDesign(episodes=12, shift_episode=6, shift_goal=11)
+    d = StudyDesign(episodes=12, shift_episode=6, middle_goal=11)
     static = np.array([40, 30, 25, 25, 25, 25, 25, 10, 9, 9, 9, 9])
     values, converged = run_measures(static, 21, "static", d)
     assert converged and values["converge"] == 3 and values["mean"] == pytest.approx(static.mean())
-    # dynamic: from episode 6 on the bound is 9 + 6 = 15; episodes 7-11 are the first window
-    dynamic = np.array([40, 30, 25, 25, 25, 25, 15, 15, 9, 9, 9, 30])
-    values, converged = run_measures(dynamic, 21, "dynamic", d)
+    # goal-nearer: from episode 6 on the bound is 9 + 6 = 15; episodes 7-11 are the first window
+    nearer = np.array([40, 30, 25, 25, 25, 25, 15, 15, 9, 9, 9, 30])
+    values, converged = run_measures(nearer, 21, "goal-nearer", d)
     assert converged and values["converge"] == 2
-    assert values["mean"] == pytest.approx(dynamic[5:].mean())
+    assert values["mean"] == pytest.approx(nearer[5:].mean())
+    assert values["early"] == pytest.approx(nearer[5:10].mean())
+    # goal-farther: from episode 6 on the bound is 19 + 6 = 25; never five in a row here
+    farther = np.array([12, 10, 9, 9, 9, 40, 30, 25, 25, 26, 25, 25])
+    values, converged = run_measures(farther, 21, "goal-farther", d)
+    assert not converged and values["converge"] == 8
 
 
 def test_forgetting_tests_cover_every_pair_scenario_and_measure(report):
     wb = load_workbook(report.out / SUMMARY_XLSX, read_only=True)
     rows = list(wb["Forgetting tests"].iter_rows(values_only=True))
     assert rows[0][:3] == ("Measure", "Scenario", "Variant A")
-    assert len(rows) == 1 + 2 * 2 * 3  # measures x scenarios x pairs of 3 variants
+    assert len(rows) == 1 + 3 * 3 * 3  # measures x scenarios x pairs of 3 variants
     assert all(0 <= r[7] <= r[8] <= 1 for r in rows[1:])  # p <= Holm-adjusted p
     md = (report.out / REPORT_MD).read_text()
     assert "Significant differences:" in md and "Mann-Whitney" in md

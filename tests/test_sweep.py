@@ -92,8 +92,8 @@ def test_forgetting_study_shares_the_identical_thesis_run_once(config):
     both = [s for t in plan(config, SweepOptions(seeds=1, forgetting_seeds=2)) for s in t]
     folders = [s.folder for s in both]
     assert len(folders) == len(set(folders))
-    # 36 grid runs + 2 seeds x 3 variants x 2 scenarios, minus seed 0's thesis/static hip-200
-    assert len(both) == 36 + 12 - 1
+    # 36 grid runs + 2 seeds x 3 variants x 3 scenarios, minus seed 0's thesis/static hip-200
+    assert len(both) == 36 + 18 - 1
 
 
 def test_killed_sweep_resumes_to_the_same_records(tmp_path):
@@ -197,7 +197,7 @@ def test_cli_reproduce_runs_then_skips(cli, tmp_path):
     )
     code, out, err = cli(*args)
     assert (code, err.strip()) == (0, "")  # the progress bar is transient
-    assert "12 runs: 12 ran, 0 already complete" in out
-    assert len(_complete(tmp_path)) == 12
+    assert "18 runs: 18 ran, 0 already complete" in out
+    assert len(_complete(tmp_path)) == 18
     code, out, _ = cli(*args)
-    assert code == 0 and "12 runs: 0 ran, 12 already complete" in out
+    assert code == 0 and "18 runs: 0 ran, 18 already complete" in out

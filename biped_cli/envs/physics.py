@@ -218,7 +218,10 @@ class PyBulletJointEnv(JointEnv):
                 ok, _ = self._advance(idx)
                 if not ok or self._nearest(self.sim.joint_angle_deg(self.joint_name)) != idx:
                     raise ModelError(
-                        f"{self.joint_name} cannot stand stably at {self.grid_deg[idx]:g} deg"
+                        f"{self.joint_name} falls at {self.grid_deg[idx]:g} deg on its way to the "
+                        f"start state {self.grid_deg[start]:g} deg; the balance settings "
+                        "(physics.*) cannot hold it there: use the default physics settings or "
+                        "start lower (task.execution_start)"
                     )
             self._starts[start] = self._last
             self._kept.add(self._last)
