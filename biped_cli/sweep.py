@@ -1,8 +1,8 @@
 """`biped reproduce`: the thesis's experiment grid and the forgetting study, run in parallel.
 
 The grid (thesis 9.3.2, 9.3.3): joints hip, knee, ankle x strides 25, 50, 75, 100, 150, 200 x
-learning then execution, for K seeds. The forgetting study (issue 5): learning runs of the three
-agent variants in a static and a dynamic scenario (see ``biped_cli.forgetting``).
+learning then execution, for K seeds. The forgetting study: learning runs of the three
+agent variants in a static and two dynamic scenarios (see ``biped_cli.forgetting``).
 
 Layout: every run of seed N goes to ``RESULTS/seed-NN/<run name>``. A task is a sequence of
 runs that must happen in order (a joint's learning runs before its execution runs); each task
