@@ -4,7 +4,8 @@
 
 * microseconds per learning step (the step loop of a 200-episode hip run, records included);
 * seconds to write the three workbooks of a 200-stride run, and to draw its three plots;
-* wall time of `biped learn --joint hip --strides 200 --backend grid` as a whole process.
+* wall time and peak memory of `biped learn --joint hip --strides 200 --backend grid` as a
+  whole process, and the size of what it writes.
 Medians over repeats; the machine is noisy, so compare ratios, not single runs.
 """
 
@@ -12,11 +13,11 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
+
+from measure import run_process
 
 from biped_cli.config import resolve
 from biped_cli.envs import make_env
@@ -70,17 +71,19 @@ def main() -> None:
     print(f"three workbooks of a 200-stride run: median {statistics.median(wb):.2f} s")
     print(f"three plots of a 200-stride run:     median {statistics.median(pl):.2f} s")
 
-    biped = Path(sys.executable).with_name("biped")
-    walls = []
+    walls, peaks, sizes = [], [], []
     with tempfile.TemporaryDirectory() as tmp:
-        for _ in range(max(3, args.repeats // 2)):
-            t0 = time.perf_counter()
-            subprocess.run([str(biped), "learn", "--joint", "hip", "--strides", "200",
-                            "--backend", "grid", "--results", tmp, "-q"], check=True)
-            walls.append(time.perf_counter() - t0)
+        for i in range(max(3, args.repeats // 2)):
+            out = Path(tmp) / str(i)
+            wall, peak = run_process(["learn", "--joint", "hip", "--strides", "200",
+                                      "--backend", "grid", "--results", str(out), "-q"])
+            walls.append(wall)
+            peaks.append(peak)
+            sizes.append(sum(f.stat().st_size for f in out.rglob("*") if f.is_file()) / 1e6)
     print(f"`biped learn --joint hip --strides 200 --backend grid` whole process: "
-          f"median {statistics.median(walls):.2f} s (min {min(walls):.2f}, max {max(walls):.2f})")
-
+          f"median {statistics.median(walls):.2f} s (min {min(walls):.2f}, max {max(walls):.2f}), "
+          f"peak memory {statistics.median(peaks):.0f} MB, {statistics.median(sizes):.1f} MB "
+          "written")
 
 if __name__ == "__main__":
     main()

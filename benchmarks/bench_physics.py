@@ -6,15 +6,20 @@ Prints medians over the repeats of:
   * physics steps per second (the one-leg stance, raw stepSimulation),
   * milliseconds per learning transition (a grid sweep of the hip, one drive per step),
   * wall time of a hip learning run on pybullet (runner.learn, thesis agent),
-  * the fraction of that run's wall time spent outside stepSimulation.
+  * the fraction of that run's wall time spent outside stepSimulation,
+  * wall time and peak memory of `biped learn --joint hip` as a whole process.
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
+import tempfile
 import time
 from dataclasses import replace
+from pathlib import Path
+
+from measure import run_process
 
 from biped_cli import config as config_mod
 from biped_cli.envs.physics import PyBulletJointEnv
@@ -107,6 +112,13 @@ def main() -> None:
     print(f"{args.episodes}-episode hip run wall time: {wall:9.1f} s "
           f"(records: {runs[0][2]} steps, {runs[0][3]} falls)")
     print(f"time outside stepSimulation:     {100 * outside:9.1f} %")
+    with tempfile.TemporaryDirectory() as tmp:
+        cli = [run_process(["learn", "--joint", "hip", "--strides", str(args.episodes),
+                            "--results", str(Path(tmp) / str(i)), "-q"])
+               for i in range(args.repeats)]
+    print(f"`biped learn --joint hip --strides {args.episodes}` whole process (pybullet, "
+          f"workbooks and plots included): {statistics.median(c[0] for c in cli):.1f} s, "
+          f"peak memory {statistics.median(c[1] for c in cli):.0f} MB")
 
 
 if __name__ == "__main__":
