@@ -36,7 +36,9 @@ Joint = Annotated[
     typer.Option(
         "--joint",
         "-j",
-        help="Joint to train: hip, knee or ankle (any joint named in the config).",
+        metavar="JOINT",
+        help="Joint: hip, knee or ankle (any joint named in the config), or all (hip, knee, "
+        "ankle of one leg, then the other).",
         show_default=False,
     ),
 ]
@@ -53,7 +55,10 @@ Strides = Annotated[
 Seed = Annotated[
     int | None,
     typer.Option(
-        min=0, help="Seed of every random draw [config run.seed, default 0].", show_default=False
+        min=0,
+        metavar="S",
+        help="Seed of every random draw [config run.seed, default 0].",
+        show_default=False,
     ),
 ]
 ConfigFile = Annotated[
@@ -78,6 +83,7 @@ Store = Annotated[
 Backend = Annotated[
     str | None,
     typer.Option(
+        metavar="BACKEND",
         help="grid (exact thesis replica) or pybullet (physics) [config run.backend].",
         show_default=False,
     ),
@@ -85,6 +91,7 @@ Backend = Annotated[
 Scenario = Annotated[
     str | None,
     typer.Option(
+        metavar="NAME",
         help="Scenario key of the lookup store [config run.scenario, default 'default'].",
         show_default=False,
     ),
@@ -137,7 +144,9 @@ Ball = Annotated[
         show_default=False,
     ),
 ]
-Rotation = Annotated[float, typer.Option(help="In-plane rotation of the ball (deg).")]
+Rotation = Annotated[
+    float, typer.Option(metavar="DEG", help="In-plane rotation of the ball (deg).")
+]
 TableStrides = Annotated[
     int | None,
     typer.Option(
@@ -223,7 +232,9 @@ def learn(
     backend: Backend = None,
     scenario: Annotated[
         str | None,
-        typer.Option(help=Scenario.__metadata__[0].help + SCENARIO_HELP, show_default=False),
+        typer.Option(
+            metavar="NAME", help=Scenario.__metadata__[0].help + SCENARIO_HELP, show_default=False
+        ),
     ] = None,
     ball: Ball = None,
     rotation: Rotation = 0.0,
@@ -258,6 +269,7 @@ def execute(
     scenario: Annotated[
         str | None,
         typer.Option(
+            metavar="NAME",
             help=Scenario.__metadata__[0].help
             + SCENARIO_HELP
             + " A new scenario is learned first.",
@@ -301,7 +313,7 @@ def detect(
     reference: Annotated[Path | None, _opt("Reference image of the ball [default: the "
                                            "shipped rendered one].", "BALL")] = None,
     detector: Annotated[str | None, _opt("orb, sift, or surf where the installed OpenCV has "
-                                         "it [config vision.detector].")] = None,
+                                         "it [config vision.detector].", "NAME")] = None,
     camera_height: Annotated[float | None, _opt("Camera height above the ground (m), for "
                                                 "metres from a photo.", "M")] = None,
     camera_pitch: Annotated[float | None, _opt("Camera pitch below the horizon (deg), for "
@@ -438,7 +450,10 @@ def reproduce(
     ] = 30,
     study: Annotated[
         str,
-        typer.Option(help="all, thesis (the chapter-9 grid) or forgetting (the agent variants)."),
+        typer.Option(
+            metavar="STUDY",
+            help="all, thesis (the chapter-9 grid) or forgetting (the agent variants).",
+        ),
     ] = "all",
     backend: Backend = None,
     config: ConfigFile = None,
@@ -451,10 +466,16 @@ def reproduce(
     ] = None,
     engine: Annotated[
         str,
-        typer.Option(help="loky (this machine) or ray (a Ray cluster; needs the cluster extra)."),
+        typer.Option(
+            metavar="ENGINE",
+            help="loky (this machine) or ray (a Ray cluster; needs the cluster extra).",
+        ),
     ] = "loky",
     workbooks: Annotated[
-        str, typer.Option(help="Write the three workbooks for all seeds, the first, or none.")
+        str,
+        typer.Option(
+            metavar="WHICH", help="Write the three workbooks for all seeds, the first, or none."
+        ),
     ] = "first",
     report: Annotated[bool, typer.Option(help="Write the report when the runs are done.")] = True,
     report_dir: ReportOut = None,
