@@ -149,7 +149,12 @@ class Config:
         return f"{leg or self.run.leg}_{self.joints[joint].urdf_joint}"
 
     def fingerprint(self, joint: str) -> str:
-        """Hash of everything that shapes what ``joint`` learns (not seed, not scenario)."""
+        """Hash of everything that shapes what ``joint`` learns (not seed, not scenario).
+
+        Options left unset (None) are left out, so adding an option that is off by default
+        keeps the fingerprints of existing configurations, and with them their stored lookup
+        tables and run folders.
+        """
         learn = {
             "backend": self.run.backend,
             "agent": to_dict(self.agent),
@@ -158,12 +163,21 @@ class Config:
         }
         if self.run.backend == "pybullet":
             learn["physics"] = to_dict(self.physics)
-        blob = json.dumps(learn, sort_keys=True).encode()
+        blob = json.dumps(_without_unset(learn), sort_keys=True).encode()
         return hashlib.sha256(blob).hexdigest()[:16]
 
 
 # ---------------------------------------------------------------------------------------
 # building dataclasses from plain data
+
+
+def _without_unset(data: dict) -> dict:
+    """``data`` (nested dicts) without the keys whose value is None."""
+    return {
+        k: _without_unset(v) if isinstance(v, dict) else v
+        for k, v in data.items()
+        if v is not None
+    }
 
 
 def to_dict(obj: Any) -> Any:

@@ -20,6 +20,7 @@ from biped_cli.report_data import ResultSet, load
 from biped_cli.report_doc import Block, Heading, Para, to_html, to_markdown
 from biped_cli.report_figures import FigureWriter
 from biped_cli.report_forgetting import forgetting_blocks, forgetting_result
+from biped_cli.report_physics import physics_blocks
 from biped_cli.report_tables import (
     comparison_table,
     final_data,
@@ -136,6 +137,7 @@ def build_report(
     if t913:
         blocks.append(t913_table(t913, thesis_913))
     blocks += final_tables(finals)
+    blocks += physics_blocks(rs)
     blocks += [Heading("Figures 9.13-9.30")] + fig_blocks
     blocks += forgetting_blocks(rs, study, fig_forget)
 

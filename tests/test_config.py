@@ -54,6 +54,11 @@ def test_fingerprint_tracks_learning_settings_only(tmp_path):
     assert resolve(None, {"run": {"seed": 3}}).fingerprint("hip") == base.fingerprint("hip")
     assert resolve(None, {"agent": {"gamma": 0.8}}).fingerprint("hip") != base.fingerprint("hip")
     assert base.fingerprint("hip") != base.fingerprint("knee")
+    # an option switched off (None) is left out of the hash, but still differs from a value
+    off = resolve(write(tmp_path, "task: {stay_limit: null}\n"))
+    assert off.task.stay_limit is None and off.fingerprint("hip") != base.fingerprint("hip")
+    nearer = resolve(None, {"task": {"goal": 11, "execution_start": [1, 10]}})
+    assert nearer.fingerprint("hip") != base.fingerprint("hip")
 
 
 @pytest.mark.parametrize(
