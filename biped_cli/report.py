@@ -100,6 +100,11 @@ def build_report(
 ) -> ReportOutcome:
     """Read the run folders under ``results`` and write the report into ``out``."""
     results = Path(results)
+    if not results.is_dir():
+        raise NoRunsError(
+            f"results folder {results} does not exist; run `biped reproduce --results {results}` "
+            "first, or pass the --results folder your runs went to"
+        )
     rs = load(results, config, design)
     if not rs.seeds() and not any(
         rs.select(rs.design.joint, "learning", rs.design.episodes, v, s)

@@ -115,6 +115,8 @@ def test_report_on_an_empty_folder_is_one_line(cli, tmp_path):
     assert code == 2 and err.startswith("biped: error: no complete runs") and err.count("\n") == 1
     with pytest.raises(NoRunsError):
         build_report(tmp_path, None, resolve(None))
+    code, _, err = cli("report", "--results", tmp_path / "missing")
+    assert code == 2 and "does not exist" in err and err.count("\n") == 1
 
 
 def test_thesis_values_carry_their_sources():
