@@ -31,6 +31,13 @@ err = Console(stderr=True)
 out = Console(soft_wrap=True)
 
 # -- shared options --------------------------------------------------------------------
+
+
+def _opt(help: str, metavar: str | None = None, *names: str, **kw):
+    """A Typer option with no default shown (its default is the config's or none)."""
+    return typer.Option(*names, metavar=metavar, help=help, show_default=False, **kw)
+
+
 Joint = Annotated[
     str,
     typer.Option(
@@ -53,13 +60,7 @@ Strides = Annotated[
     ),
 ]
 Seed = Annotated[
-    int | None,
-    typer.Option(
-        min=0,
-        metavar="S",
-        help="Seed of every random draw [config run.seed, default 0].",
-        show_default=False,
-    ),
+    int | None, _opt("Seed of every random draw [config run.seed, default 0].", "S", min=0)
 ]
 ConfigFile = Annotated[
     Path | None,
@@ -73,29 +74,16 @@ ConfigFile = Annotated[
 ]
 Results = Annotated[Path, typer.Option(metavar="DIR", help="Folder for run folders.")]
 Store = Annotated[
-    Path | None,
-    typer.Option(
-        metavar="FILE",
-        help="Lookup store (SQLite) [default: RESULTS/lookup.sqlite].",
-        show_default=False,
-    ),
+    Path | None, _opt("Lookup store (SQLite) [default: RESULTS/lookup.sqlite].", "FILE")
 ]
 Backend = Annotated[
     str | None,
-    typer.Option(
-        metavar="BACKEND",
-        help="grid (exact thesis replica) or pybullet (physics) [config run.backend].",
-        show_default=False,
-    ),
+    _opt("grid (exact thesis replica) or pybullet (physics) [config run.backend].", "BACKEND"),
 ]
-Scenario = Annotated[
-    str | None,
-    typer.Option(
-        metavar="NAME",
-        help="Scenario key of the lookup store [config run.scenario, default 'default'].",
-        show_default=False,
-    ),
-]
+SCENARIO_HELP = (
+    "Scenario key of the lookup store [config run.scenario, default 'default']. 'auto' detects "
+    "the ball with the torso camera and keys the tables by its position."
+)
 Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")]
 
 
@@ -156,9 +144,6 @@ TableStrides = Annotated[
         show_default=False,
     ),
 ]
-SCENARIO_HELP = (
-    " 'auto' detects the ball with the torso camera and keys the tables by its position."
-)
 
 
 def _run_phase(
@@ -230,12 +215,7 @@ def learn(
     results: Results = Path("results"),
     store: Store = None,
     backend: Backend = None,
-    scenario: Annotated[
-        str | None,
-        typer.Option(
-            metavar="NAME", help=Scenario.__metadata__[0].help + SCENARIO_HELP, show_default=False
-        ),
-    ] = None,
+    scenario: Annotated[str | None, _opt(SCENARIO_HELP, "NAME")] = None,
     ball: Ball = None,
     rotation: Rotation = 0.0,
     quiet: Quiet = False,
@@ -267,14 +247,7 @@ def execute(
     store: Store = None,
     backend: Backend = None,
     scenario: Annotated[
-        str | None,
-        typer.Option(
-            metavar="NAME",
-            help=Scenario.__metadata__[0].help
-            + SCENARIO_HELP
-            + " A new scenario is learned first.",
-            show_default=False,
-        ),
+        str | None, _opt(SCENARIO_HELP + " A new scenario is learned first.", "NAME")
     ] = None,
     ball: Ball = None,
     rotation: Rotation = 0.0,
@@ -297,11 +270,6 @@ def execute(
         backend=backend,
         scenario=scenario,
     )
-
-
-def _opt(help: str, metavar: str | None = None):
-    """A Typer option with no default shown (its default is the config's or none)."""
-    return typer.Option(metavar=metavar, help=help, show_default=False)
 
 
 @app.command()
