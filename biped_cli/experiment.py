@@ -17,6 +17,7 @@ from biped_cli.atomic import atomic_dir
 from biped_cli.config import Config, RunConfig
 from biped_cli.envs import make_env
 from biped_cli.errors import BipedError, StoreError
+from biped_cli.physics_plot import write_physics_plot
 from biped_cli.plots import write_plots
 from biped_cli.records import RunRecords
 from biped_cli.runfolder import ensure_writable, now, run_name, write_metadata
@@ -147,7 +148,9 @@ def write_outputs(
         write_all(records, folder, joint, phase, strides, config.task.actions)
         timings["workbooks_s"] = time.perf_counter() - t0
         t0 = time.perf_counter()
-        write_plots(records, folder, f"{joint.upper()} {phase}, {strides} strides")
+        label = f"{joint.upper()} {phase}, {strides} strides"
+        write_plots(records, folder, label)
+        write_physics_plot(records, folder, label, config.physics.zmp_margin_m)
         timings["plots_s"] = time.perf_counter() - t0
     return timings
 

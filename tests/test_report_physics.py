@@ -15,6 +15,9 @@ def test_physics_runs_get_a_row_per_joint_and_phase_with_every_fall(cli, tmp_pat
     rows = physics_rows(load(results, resolve(None)))
     assert [r[:3] for r in rows] == [("knee", "learning", "1"), ("knee", "execution", "1")]
     learning = pd.read_csv(next(results.glob("knee-learning-*/steps.csv")))
+    for png in results.glob("knee-*/physics.png"):  # the physics plot of each pybullet run
+        assert png.read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
+    assert len(list(results.glob("knee-*/physics.png"))) == 2
     row = dict(zip(HEADER, rows[0]))
     assert int(row["Moves"]) == int(learning["counted"].sum())
     assert int(row["Falls"]) == int((~learning["stable"].astype(bool)).sum()) == 0
@@ -32,3 +35,4 @@ def test_grid_runs_have_no_physics_section(cli, tmp_path):
                        "--results", results, "-q")  # fmt: skip
     assert code == 0, err
     assert physics_rows(load(results, resolve(None, {"run": {"backend": "grid"}}))) == []
+    assert not list(results.glob("*/physics.png"))
