@@ -1,6 +1,6 @@
 """The physics plot of a pybullet run: how each move went, against the joint's angle.
 
-Three panels over every counted move of the run: measured against commanded angle (the
+Three panels over every move of the run (the uncounted goal moves too): measured against commanded angle (the
 compliance, eq. 5.14), the ZMP's margin to the support polygon's edge with the stability
 margin from the config, and the joint torque. Falls are drawn in red, so a reader sees at a
 glance where in its sweep the robot loses its balance.
@@ -26,7 +26,7 @@ def write_physics_plot(
     steps = records.steps
     if not set(_NEEDED) <= set(steps.columns):
         return None
-    moves = steps[steps["counted"].astype(bool)]
+    moves = steps  # every move, the uncounted goal move included: physics ran it too
     fell = ~moves["stable"].astype(bool)
     groups = ((moves[~fell], "stable move", "tab:blue", "o"), (moves[fell], "fall", "red", "x"))
     fig = Figure(figsize=(7.5, 8.4))
