@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from biped_cli.config import AGENT_VARIANTS, Config, validate
+from biped_cli.config import AGENT_VARIANTS, Config, final_goal, validate
 
 SCENARIOS = ("static", "goal-nearer", "goal-farther")
 SCENARIO_NOTES = {
@@ -90,15 +90,11 @@ def study_config(config: Config, design: StudyDesign, variant: str, scenario: st
     """
     n_states = config.joints[design.joint].states
     goal, shift = design.goals(scenario, n_states)
-    final = shift[1] if shift else (goal or n_states)
-    lo, hi = config.task.execution_start
+    task = dataclasses.replace(config.task, goal=goal, goal_shift=shift)
+    final = final_goal(task, n_states)
+    lo, hi = task.execution_start
+    task = dataclasses.replace(task, execution_start=(min(lo, final - 1), min(hi, final - 1)))
     agent = dataclasses.replace(config.agent, variant=variant)
-    task = dataclasses.replace(
-        config.task,
-        goal=goal,
-        goal_shift=shift,
-        execution_start=(min(lo, final - 1), min(hi, final - 1)),
-    )
     run = dataclasses.replace(config.run, backend="grid")
     return validate(dataclasses.replace(config, agent=agent, task=task, run=run))
 

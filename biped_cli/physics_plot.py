@@ -1,9 +1,9 @@
 """The physics plot of a pybullet run: how each move went, against the joint's angle.
 
-Three panels over every move of the run (the uncounted goal moves too): measured against commanded angle (the
-compliance, eq. 5.14), the ZMP's margin to the support polygon's edge with the stability
-margin from the config, and the joint torque. Falls are drawn in red, so a reader sees at a
-glance where in its sweep the robot loses its balance.
+Three panels over every move of the run (the uncounted goal moves too): measured against
+commanded angle (the compliance, eq. 5.14), the ZMP's margin to the support polygon's edge with
+the stability margin from the config, and the joint torque. Falls are drawn in red, so a
+reader sees at a glance where in its sweep the robot loses its balance.
 """
 
 from __future__ import annotations
