@@ -9,8 +9,8 @@ import argparse
 
 import numpy as np
 
-from biped_cli.config import resolve
-from biped_cli.experiment import simulate
+from biped_cli.config.schema import resolve
+from biped_cli.experiments.single import simulate
 
 GRID = {"run": {"backend": "grid"}}
 

@@ -19,12 +19,12 @@ from pathlib import Path
 
 from measure import run_process
 
-from biped_cli.config import resolve
+from biped_cli.config.schema import resolve
 from biped_cli.envs import make_env
-from biped_cli.plots import write_plots
-from biped_cli.records import StepLog
-from biped_cli.runner import Rngs, learn
-from biped_cli.workbooks import write_all
+from biped_cli.learning.records import StepLog
+from biped_cli.learning.runner import Rngs, learn
+from biped_cli.outputs.plots import write_plots
+from biped_cli.outputs.workbooks import write_all
 
 
 def main() -> None:

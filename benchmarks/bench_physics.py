@@ -21,10 +21,10 @@ from pathlib import Path
 
 from measure import run_process
 
-from biped_cli import config as config_mod
+from biped_cli.config import schema as config_mod
 from biped_cli.envs.physics import PyBulletJointEnv
-from biped_cli.runner import Rngs, learn
-from biped_cli.sim import Simulator
+from biped_cli.learning.runner import Rngs, learn
+from biped_cli.sim.simulator import Simulator
 
 
 class StepTimer:

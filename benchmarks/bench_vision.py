@@ -17,9 +17,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from biped_cli import scene, vision, vision_accuracy
-from biped_cli.config_vision import VisionConfig
-from biped_cli.detection_run import load_reference
+from biped_cli.config.vision import VisionConfig
+from biped_cli.experiments import detection_accuracy as vision_accuracy
+from biped_cli.experiments.detection import load_reference
+from biped_cli.sim import scene
+from biped_cli.vision import features as vision
 
 
 def _median_ms(ref, frame, cfg, repeat: int) -> tuple[float, object]:

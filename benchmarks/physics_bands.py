@@ -17,9 +17,9 @@ import time
 import numpy as np
 from joblib import Parallel, delayed
 
-from biped_cli.config import resolve
+from biped_cli.config.schema import resolve
 from biped_cli.errors import ModelError
-from biped_cli.experiment import simulate
+from biped_cli.experiments.single import simulate
 
 
 def one(joint: str, seed: int, strides: int, config: str | None) -> dict:

@@ -1,3 +1,3 @@
-from biped_cli.cli import main
+from biped_cli.cli.app import main
 
 main()

@@ -27,7 +27,7 @@ joints:  # learning grid per joint; urdf_joint is prefixed with the leg [App. D,
   knee: {goal_deg: 90.0, start_deg: 0.0, states: 21, urdf_joint: knee_pitch}
   ankle: {goal_deg: 30.0, start_deg: -30.0, states: 21, urdf_joint: ankle_pitch}
 physics:
-  urdf: urdf/biped.urdf  # Robot model; a relative path is looked up under the repository root, then the current directory. [thesis 3.1, Tables 3.1/3.2 (see urdf/README.md)]
+  urdf: null  # Robot model: unset (null) for the one shipped with biped (a copy of urdf/biped.urdf), or a path to your own URDF (relative to the current directory). [thesis 3.1, Tables 3.1/3.2 (see urdf/README.md)]
   time_step_s: 0.004166666666666667  # Physics time step (s). [our choice (PyBullet default)]
   solver_iterations: 50  # Constraint solver iterations per step. [PyBullet default]
   gravity_mps2: 9.81  # Gravitational acceleration (m/s^2), along -z. [physics]

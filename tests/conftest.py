@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from biped_cli.config import resolve
+from biped_cli.config.schema import resolve
 
 ROOT = Path(__file__).resolve().parent.parent
 os.environ.setdefault("MPLBACKEND", "Agg")
@@ -22,7 +22,7 @@ def config():
 @pytest.fixture
 def cli(tmp_path, capsys):
     """Run ``biped ARGS`` in-process: returns (exit code, stdout, stderr)."""
-    from biped_cli.cli import main
+    from biped_cli.cli.app import main
 
     def run(*args: str):
         code = main([str(a) for a in args])

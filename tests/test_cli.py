@@ -6,7 +6,7 @@ import os
 import pytest
 from conftest import ROOT
 
-from biped_cli import experiment
+from biped_cli.experiments import single as experiment
 
 
 def only_folder(results):

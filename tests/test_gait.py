@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from biped_cli.errors import ConfigError
-from biped_cli.gait import THESIS_GAIT, angle_deg, angles_deg, slopes_deg_per_s
-from biped_cli.gait_plot import plot_gait
+from biped_cli.locomotion.gait import THESIS_GAIT, angle_deg, angles_deg, slopes_deg_per_s
+from biped_cli.outputs.gait_plot import plot_gait
 
 JOINTS = ("hip", "knee", "ankle")
 PERIOD_S = 0.8

@@ -5,7 +5,7 @@ import json
 import pytest
 from conftest import ROOT
 
-from biped_cli import regression
+from biped_cli.experiments import regression
 
 BASELINE = ROOT / "tests" / "baseline.json"
 

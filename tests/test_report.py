@@ -7,20 +7,20 @@ import pytest
 from matplotlib.image import imread
 from openpyxl import load_workbook
 
-from biped_cli.config import resolve
-from biped_cli.experiment import simulate
-from biped_cli.forgetting import (
+from biped_cli.config.schema import resolve
+from biped_cli.experiments.forgetting import (
     StudyDesign,
     episodes_to_converge,
     holm,
     run_measures,
     study_config,
 )
-from biped_cli.report import REPORT_HTML, REPORT_MD, SUMMARY_XLSX, NoRunsError, build_report
-from biped_cli.report_compare import printed_precision, thesis_values
-from biped_cli.report_data import bootstrap_band
-from biped_cli.sweep import SweepOptions, execute_plan, plan
-from biped_cli.workbooks import final_headers
+from biped_cli.experiments.single import simulate
+from biped_cli.experiments.sweep import SweepOptions, execute_plan, plan
+from biped_cli.outputs.workbooks import final_headers
+from biped_cli.report.build import REPORT_HTML, REPORT_MD, SUMMARY_XLSX, NoRunsError, build_report
+from biped_cli.report.compare import printed_precision, thesis_values
+from biped_cli.report.data import bootstrap_band
 
 PNG = b"\x89PNG\r\n\x1a\n"
 FIGURES = (

@@ -2,9 +2,9 @@
 
 import pandas as pd
 
-from biped_cli.config import resolve
-from biped_cli.report_data import load
-from biped_cli.report_physics import HEADER, physics_rows
+from biped_cli.config.schema import resolve
+from biped_cli.report.data import load
+from biped_cli.report.physics import HEADER, physics_rows
 
 
 def test_physics_runs_get_a_row_per_joint_and_phase_with_every_fall(cli, tmp_path):

@@ -5,10 +5,10 @@ import pandas as pd
 import pytest
 from conftest import ROOT
 
-from biped_cli.config import resolve
+from biped_cli.config.schema import resolve
 from biped_cli.envs import make_env
-from biped_cli.records import TIMING_COLUMNS
-from biped_cli.runner import Rngs, execute, learn
+from biped_cli.learning.records import TIMING_COLUMNS
+from biped_cli.learning.runner import Rngs, execute, learn
 
 
 def run_learning(config, joint="hip", episodes=200, seed=0):

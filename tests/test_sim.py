@@ -4,14 +4,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from biped_cli.config_physics import PhysicsConfig
+from biped_cli.config.physics import PhysicsConfig
 from biped_cli.errors import ConfigError, ModelError
-from biped_cli.sim import JOINT_NAMES, Simulator, leg_joint_names, resolve_urdf
-from biped_cli.stability import signed_distance
+from biped_cli.sim.simulator import JOINT_NAMES, Simulator, leg_joint_names, resolve_urdf
+from biped_cli.sim.stability import signed_distance
 
 PHYSICS = PhysicsConfig()
 
@@ -140,11 +141,20 @@ def test_urdf_lacking_a_joint_is_a_model_error(tmp_path):
         Simulator(replace(PHYSICS, urdf=str(bad)))
 
 
-def test_relative_urdf_resolves_against_the_repo_from_anywhere(tmp_path, monkeypatch):
+def test_default_urdf_is_the_shipped_one_from_anywhere(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    assert resolve_urdf("urdf/biped.urdf").is_file()
+    assert PHYSICS.urdf is None
+    assert resolve_urdf(None).is_file()
+    assert resolve_urdf(None).parent.name == "data"
     (tmp_path / "mine.urdf").write_text("<robot/>")
     assert resolve_urdf("mine.urdf") == (tmp_path / "mine.urdf").resolve()
+    with pytest.raises(ModelError, match="URDF file not found: urdf/biped.urdf"):
+        resolve_urdf("urdf/biped.urdf")  # a user's relative path is taken from the cwd
+
+
+def test_shipped_urdf_equals_the_repository_urdf():
+    repo = Path(__file__).resolve().parent.parent / "urdf" / "biped.urdf"
+    assert resolve_urdf(None).read_bytes() == repo.read_bytes()
 
 
 def test_invalid_physics_values_are_refused():

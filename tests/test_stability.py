@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from biped_cli.stability import (
+from biped_cli.sim.stability import (
     center_of_pressure,
     convex_hull,
     is_stable,

@@ -4,14 +4,14 @@ import numpy as np
 import pytest
 
 from biped_cli.envs import make_env
-from biped_cli.runner import Rngs, execute, learn
+from biped_cli.learning.runner import Rngs, execute, learn
 
 SEEDS = range(50)
 
 
 @pytest.fixture(scope="module")
 def sweeps():
-    from biped_cli.config import resolve
+    from biped_cli.config.schema import resolve
 
     cfg = resolve(None, {"run": {"backend": "grid"}})
     out = {}

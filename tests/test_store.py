@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from biped_cli.errors import StoreError
-from biped_cli.lookup import from_learning
-from biped_cli.store import Key, LookupStore
+from biped_cli.learning.lookup import from_learning
+from biped_cli.learning.store import Key, LookupStore
 
 KEY = Key("default", "hip", "left", "abc")
 

@@ -12,9 +12,9 @@ import pandas as pd
 import pytest
 from conftest import ROOT
 
-from biped_cli.records import EPISODES_CSV, QTABLES_CSV, STEPS_CSV, TIMING_COLUMNS
-from biped_cli.runfolder import read_run
-from biped_cli.sweep import STRIDES, SweepError, SweepOptions, execute_plan, plan
+from biped_cli.experiments.runfolder import read_run
+from biped_cli.experiments.sweep import STRIDES, SweepError, SweepOptions, execute_plan, plan
+from biped_cli.learning.records import EPISODES_CSV, QTABLES_CSV, STEPS_CSV, TIMING_COLUMNS
 
 SMALL = dict(strides=(5, 10), joints=("hip", "knee"), workbooks="none")
 
@@ -23,8 +23,8 @@ SCRIPT = textwrap.dedent(
     """
     import sys, time
     from pathlib import Path
-    from biped_cli import sweep
-    from biped_cli.config import resolve
+    from biped_cli.experiments import sweep
+    from biped_cli.config.schema import resolve
 
     slow = float(sys.argv[2])
     inner = sweep._run_one

@@ -8,8 +8,8 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from biped_cli.config_physics import PhysicsConfig
-from biped_cli.sim import JOINT_NAMES, Simulator, resolve_urdf
+from biped_cli.config.physics import PhysicsConfig
+from biped_cli.sim.simulator import JOINT_NAMES, Simulator, resolve_urdf
 
 URDF = resolve_urdf(PhysicsConfig().urdf)
 GRIDS_DEG = {"hip_pitch": (-45.0, 45.0), "knee_pitch": (0.0, 90.0), "ankle_pitch": (-30.0, 30.0)}

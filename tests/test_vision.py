@@ -13,10 +13,13 @@ import cv2
 import numpy as np
 import pytest
 
-from biped_cli import localization, scene, vision, vision_accuracy
-from biped_cli.config_vision import VisionConfig
-from biped_cli.detection_run import load_reference
+from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError
+from biped_cli.experiments import detection_accuracy as vision_accuracy
+from biped_cli.experiments.detection import load_reference
+from biped_cli.sim import scene
+from biped_cli.vision import features as vision
+from biped_cli.vision import localization
 
 CFG = VisionConfig()
 DETECTORS = vision.available_detectors()

@@ -6,9 +6,11 @@ import cv2
 import numpy as np
 import pytest
 
-from biped_cli import drawing, scene, vision
-from biped_cli.config_vision import VisionConfig
-from biped_cli.detection_run import load_reference
+from biped_cli.config.vision import VisionConfig
+from biped_cli.experiments.detection import load_reference
+from biped_cli.sim import scene
+from biped_cli.vision import drawing
+from biped_cli.vision import features as vision
 
 CFG = VisionConfig()
 

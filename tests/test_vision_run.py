@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from openpyxl import load_workbook
 
-from biped_cli import detection_run
-from biped_cli.config_vision import VisionConfig
+from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError, NotFoundError
+from biped_cli.experiments import detection as detection_run
 
 CFG = VisionConfig()
 DEFAULT_CAMERA = {"source": "default"}

@@ -8,10 +8,11 @@ import cv2
 import numpy as np
 import pytest
 
-from biped_cli import localization, scene, scene_assets
-from biped_cli.config_vision import VisionConfig
-from biped_cli.detection_run import REFERENCE_PATH
+from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError, ModelError
+from biped_cli.experiments.detection import REFERENCE_PATH
+from biped_cli.sim import scene, scene_assets
+from biped_cli.vision import localization
 
 CFG = VisionConfig()
 

@@ -5,8 +5,8 @@ import pytest
 from openpyxl import load_workbook
 
 from biped_cli.envs import make_env
-from biped_cli.runner import Rngs, learn
-from biped_cli.workbooks import (
+from biped_cli.learning.runner import Rngs, learn
+from biped_cli.outputs.workbooks import (
     GRAPH_HEADERS,
     INTERMEDIATE_HEADERS,
     final_headers,
@@ -19,7 +19,7 @@ N = 12
 
 @pytest.fixture(scope="module")
 def written(tmp_path_factory):
-    from biped_cli.config import resolve
+    from biped_cli.config.schema import resolve
 
     cfg = resolve(None, {"run": {"backend": "grid"}})
     rec = learn(make_env(cfg, "hip"), cfg, N, Rngs.from_seed(3, "hip")).records

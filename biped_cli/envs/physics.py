@@ -15,12 +15,12 @@ import math
 
 import numpy as np
 
-from biped_cli.config_physics import PhysicsConfig
+from biped_cli.config.physics import PhysicsConfig
 from biped_cli.envs.base import JointEnv, Move
 from biped_cli.envs.grid import grid_deg
 from biped_cli.errors import ConfigError, ModelError
-from biped_cli.sim import Simulator, leg_joint_names
-from biped_cli.stability import is_stable, sagittal_margin
+from biped_cli.sim.simulator import Simulator, leg_joint_names
+from biped_cli.sim.stability import is_stable, sagittal_margin
 
 #: Most snapshots remembered per environment (start states and transitions; one is about
 #: 170 kB). With steps of 0 or +1 a run needs about one per grid state; beyond the cap each

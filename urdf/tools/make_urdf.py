@@ -163,7 +163,10 @@ for side, s in (("left", 1), ("right", -1)):
     out.append(J("knee_pitch", f"{p}thigh", f"{p}shank", (0, 0, -THIGH_L)))
     out.append(J("ankle_pitch", f"{p}shank", f"{p}foot", (0, 0, -SHANK_L)))
 out.append("</robot>\n")
-(HERE.parent / "biped.urdf").write_text("".join(out))
+TEXT = "".join(out)
+# the repository copy and the package-data copy a wheel carries; tests check they are equal
+(HERE.parent / "biped.urdf").write_text(TEXT)
+(HERE.parent.parent / "biped_cli" / "data" / "biped.urdf").write_text(TEXT)
 print(
     "masses",
     m_torso,

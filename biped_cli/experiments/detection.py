@@ -1,0 +1,239 @@
+"""One detection run: render (or read) a scene, find the ball, localize it, write the outputs.
+
+Outputs in ``out_dir``: the thesis figures (``fig9_8..fig9_11_*.png``), the scene that was
+searched (``scene.png``), ``detection.json`` and ``Detection.xlsx`` (one row). Every file is
+written to a temporary name and renamed.
+
+Localization (thesis 4.6, 5.3): the ball's centre pixel becomes a world point — from the depth
+buffer when the scene was rendered, else by intersecting its viewing ray with the horizontal
+plane through the ball's centre — and the distance is the ground distance from the robot
+origin. The thesis's "bottom-left corner" is reported too, projected onto the ground.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, replace
+from pathlib import Path
+
+import cv2
+import numpy as np
+from openpyxl import Workbook
+
+from biped_cli.assets import asset_path
+from biped_cli.atomic import atomic_path, write_text
+from biped_cli.config.vision import VisionConfig
+from biped_cli.errors import ConfigError, NotFoundError, OutputError
+from biped_cli.experiments import detection_accuracy as vision_accuracy
+from biped_cli.sim import scene
+from biped_cli.vision import drawing, localization
+from biped_cli.vision import features as vision
+
+REFERENCE_PATH = asset_path("ball_reference.png")
+XLSX_HEADERS = (
+    "Scene", "Detector", "Keypoints Reference", "Keypoints Scene", "Matches", "Inliers",
+    "Transform (2x3)", "Polygon (px)", "Pixel Position (u v)", "World Position (x y m)",
+    "Distance (m)", "Time (ms)",
+)  # fmt: skip
+
+
+def scenario_key(world_xy, grid_m: float) -> str:
+    """Lookup-store scenario name of a ball position rounded to the grid, e.g. ball_x1.50_y0.00."""
+    if grid_m <= 0:
+        raise ConfigError(f"scenario grid must be > 0 m, got {grid_m}")
+    x, y = (round(float(v) / grid_m) * grid_m + 0.0 for v in world_xy[:2])
+    return f"ball_x{x:.2f}_y{y:.2f}".replace("-0.00", "0.00")
+
+
+def write_reference(cfg: VisionConfig, path: Path = REFERENCE_PATH) -> Path:
+    """Render the ball close-up and save it as the reference image (BGRA PNG)."""
+    image = scene.render_reference(cfg)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(cv2.imencode(".png", image)[1].tobytes())
+    return path
+
+
+def read_image(path: Path, what: str) -> np.ndarray:
+    """An image file as BGR(A); ConfigError if it is missing or unreadable."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{what} image {path} does not exist")
+    image = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    if image is None or image.size == 0:
+        raise ConfigError(f"{what} image {path} cannot be read as an image")
+    if image.dtype != np.uint8:
+        image = cv2.convertScaleAbs(image, alpha=255.0 / max(float(image.max()), 1.0))
+    return image
+
+
+def load_reference(cfg: VisionConfig, reference_path: Path | None = None) -> np.ndarray:
+    """The user's reference image, or the shipped one (generated if missing)."""
+    if reference_path is not None:
+        return read_image(reference_path, "reference")
+    if not REFERENCE_PATH.exists():
+        write_reference(cfg)
+    return read_image(REFERENCE_PATH, "reference")
+
+
+def resolve_camera(cfg: VisionConfig, camera_params: dict | None) -> scene.CameraPose:
+    """Camera pose: robot URDF / default, optionally overridden by camera_params.
+
+    camera_params keys (all optional): source ("auto", "urdf", "default"), height_m,
+    pitch_deg, forward_m — the last three build a default-style pose with those values.
+    """
+    params = dict(camera_params or {})
+    unknown = set(params) - {"source", "height_m", "pitch_deg", "forward_m"}
+    if unknown:
+        raise ConfigError(f"unknown camera parameter(s): {', '.join(sorted(unknown))}")
+    source = params.pop("source", "auto")
+    if params:
+        names = {"height_m": "camera_height_m", "pitch_deg": "camera_pitch_deg",
+                 "forward_m": "camera_forward_m"}
+        return scene.default_camera(replace(cfg, **{names[k]: float(v) for k, v in
+                                                     params.items()}))
+    if source == "default":
+        return scene.default_camera(cfg)
+    if source == "urdf":
+        return scene.robot_camera(cfg)
+    if source != "auto":
+        raise ConfigError(f"camera source {source!r}: use auto, urdf or default")
+    return scene.robot_camera(cfg)
+
+
+def _localize(cfg, det, shot, view, proj, width, height) -> dict:
+    depth = None if shot is None else shot.depth
+    world = localization.localize_ball(det.centre_px, det.radius_px, view, proj, width, height,
+                                cfg.ball_radius_m, depth)
+    method = "ground plane" if depth is None else "depth buffer"
+    corner = localization.localize_on_plane(*det.bottom_left_px, view, proj, width, height, 0.0)
+    if world is None:
+        return {"method": method, "world_xyz_m": None, "distance_m": None,
+                "bottom_left_world_xy_m": None}
+    return {"method": method, "world_xyz_m": [float(c) for c in world],
+            "distance_m": localization.distance_from_robot(world[:2]),
+            "bottom_left_world_xy_m": None if corner is None else [float(c) for c in corner[:2]]}
+
+
+def _ground_truth(cfg, shot, det, world) -> dict:
+    if not shot.ball_mask.any():
+        return {"ball_xy_m": list(shot.ball_xy), "ball_pixels": 0}
+    gu, gv, r = vision_accuracy.true_centre_px(shot, cfg)
+    out = {"ball_xy_m": list(shot.ball_xy), "centre_px": [gu, gv], "radius_px": r,
+           "rotation_deg": shot.rotation_deg,
+           "distance_m": localization.distance_from_robot(shot.ball_xy)}
+    if det is not None:
+        out["centre_error_radii"] = math.hypot(det.centre_px[0] - gu, det.centre_px[1] - gv) / r
+    if world is not None:
+        out["world_error_m"] = math.hypot(world[0] - shot.ball_xy[0], world[1] - shot.ball_xy[1])
+    return out
+
+
+def _write_xlsx(path: Path, summary: dict) -> None:
+    wb = Workbook()
+    ws = wb.active
+    ws.title = "Detection"
+    ws.append(list(XLSX_HEADERS))
+    d, loc = summary.get("detection"), summary.get("localization") or {}
+    fmt = lambda seq: " ".join(f"{v:.3f}" for v in seq)  # noqa: E731
+    if d is None:
+        ws.append([summary["scene"], summary["detector"], summary["reference_keypoints"],
+                   None, None, None, None, None, None, None, None, summary["time_ms"]])
+    else:
+        world = loc.get("world_xyz_m")
+        ws.append([summary["scene"], d["detector"], d["n_reference_keypoints"],
+                   d["n_scene_keypoints"], d["n_matches"], d["n_inliers"],
+                   fmt(v for row in d["affine"] for v in row),
+                   "; ".join(fmt(p) for p in d["polygon_px"]), fmt(d["centre_px"]),
+                   None if world is None else fmt(world[:2]), loc.get("distance_m"),
+                   d["time_ms"]])
+    try:
+        with atomic_path(path) as tmp:
+            wb.save(tmp)
+    except OSError as exc:
+        raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
+
+
+def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
+                  out_dir: Path = Path("results/detect"), scene_path: Path | None = None,
+                  reference_path: Path | None = None, camera_params: dict | None = None) -> dict:
+    """Render (or read) a scene, detect and localize the ball, write figures, JSON and XLSX.
+
+    Returns the summary written to detection.json. Raises NotFoundError (after writing the
+    outputs) when no ball is found, ConfigError for bad settings or images.
+    """
+    problems = cfg.validate()
+    if problems:
+        raise ConfigError("; ".join(problems))
+    out_dir = Path(out_dir)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"cannot create {out_dir}: {exc.strerror or exc}") from None
+    reference_img = load_reference(cfg, reference_path)
+    reference = vision.prepare_reference(reference_img, cfg)
+    camera = resolve_camera(cfg, camera_params)
+    shot = None
+    if scene_path is not None:
+        scene_img = read_image(scene_path, "scene")
+        scene_img = scene_img[..., :3] if scene_img.ndim == 3 else scene_img
+        height, width = scene_img.shape[:2]
+        view, proj = scene.camera_matrices(replace(cfg, image_width=width, image_height=height),
+                                           camera)
+        scene_name = str(scene_path)
+    else:
+        ball_xy = tuple(cfg.ball_default_xy if ball_xy is None else ball_xy)
+        with scene.SceneRenderer(cfg, camera) as renderer:
+            shot = renderer.render(ball_xy, rotation_deg)
+        scene_img, view, proj = shot.bgr, shot.view, shot.projection
+        height, width = scene_img.shape[:2]
+        scene_name = f"rendered ball x={ball_xy[0]:.2f} y={ball_xy[1]:.2f} rot={rotation_deg:g}"
+    det = vision.detect(reference, scene_img, cfg)
+    if det is None:
+        loc = None
+    elif scene_path is not None and not camera_params:
+        # a photo from an unknown camera: pixels only; metres would be a guess
+        loc = {"method": "pixels only (give the camera height and pitch for metres)",
+               "world_xyz_m": None, "distance_m": None, "bottom_left_world_xy_m": None}
+    else:
+        loc = _localize(cfg, det, shot, view, proj, width, height)
+    world = None if loc is None else loc["world_xyz_m"]
+    summary = {
+        "scene": scene_name, "found": det is not None, "detector": cfg.detector,
+        "reference_keypoints": len(reference.keypoints),
+        "camera": asdict(camera), "image_size_px": [width, height],
+        "time_ms": None if det is None else det.time_ms,
+        "detection": None if det is None else _detection_dict(det),
+        "localization": loc,
+        "scenario": None if world is None else scenario_key(world[:2], cfg.scenario_grid_m),
+    }
+    if shot is not None:
+        summary["ground_truth"] = _ground_truth(cfg, shot, det, world)
+    _write_outputs(out_dir, cfg, reference, reference_img, scene_img, det, summary)
+    if det is None:
+        raise NotFoundError(f"no ball found in the scene; figures and detection.json are in "
+                            f"{out_dir}")
+    return summary
+
+
+def _detection_dict(det: vision.Detection) -> dict:
+    keep = ("detector", "n_reference_keypoints", "n_scene_keypoints", "n_matches", "n_inliers",
+            "affine", "polygon_px", "bottom_left_px", "centre_px", "radius_px", "ncc",
+            "region_px", "time_ms")
+    return {k: getattr(det, k) for k in keep}
+
+
+def _write_outputs(out_dir, cfg, reference, reference_img, scene_img, det, summary) -> None:
+    ok, buf = cv2.imencode(".png", scene_img)
+    try:
+        with atomic_path(out_dir / "scene.png") as tmp:
+            tmp.write_bytes(buf.tobytes())
+        drawing.draw_all(reference_img, scene_img, det,
+                         reference.keypoints[:reference.n_strongest],
+                         vision.strongest_points(scene_img, cfg), cfg.n_reference_points,
+                         cfg.n_scene_points, out_dir)
+        write_text(out_dir / "detection.json", json.dumps(summary, indent=2) + "\n")
+    except OSError as exc:
+        raise OutputError(f"cannot write into {out_dir}: {exc.strerror or exc}") from None
+    _write_xlsx(out_dir / "Detection.xlsx", summary)

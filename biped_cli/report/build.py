@@ -1,0 +1,161 @@
+"""`biped report`: the thesis's chapter 9 regenerated from saved run folders, beside the thesis.
+
+Reads only complete run folders (never trains) and writes into OUT:
+``figures/*.png`` (Figs 9.13-9.30 and the forgetting study), ``summary.xlsx`` (Tables 9.7-9.13,
+the comparison, the forgetting tests), ``report.md`` and a self-contained ``report.html``.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+from biped_cli.atomic import write_text
+from biped_cli.config.schema import Config
+from biped_cli.errors import BipedError
+from biped_cli.experiments.forgetting import StudyDesign
+from biped_cli.experiments.runfolder import ensure_writable
+from biped_cli.report.compare import Row, compare, thesis_values
+from biped_cli.report.data import ResultSet, load
+from biped_cli.report.doc import Block, Heading, Para, to_html, to_markdown
+from biped_cli.report.figures import FigureWriter
+from biped_cli.report.forgetting import forgetting_blocks, forgetting_result
+from biped_cli.report.physics import physics_blocks
+from biped_cli.report.tables import (
+    comparison_table,
+    final_data,
+    final_tables,
+    t913_table,
+    table_913,
+    write_workbook,
+)
+
+log = logging.getLogger(__name__)
+
+REPORT_MD, REPORT_HTML, SUMMARY_XLSX = "report.md", "report.html", "summary.xlsx"
+
+
+class NoRunsError(BipedError):
+    """The results folder holds no complete run of the report's configuration."""
+
+
+@dataclass(frozen=True)
+class ReportOutcome:
+    """Where the report went and what it found."""
+
+    out: Path
+    runs: int
+    seeds: int
+    holds: int
+    compared: int
+    figures: int
+
+
+def _thesis_913() -> dict[str, list[int]]:
+    out: dict[str, list[int]] = {}
+    for v in thesis_values():
+        if v["source"] == "Table 9.13":
+            out.setdefault(v["joint"], []).append(v["value"])
+    return out
+
+
+def _intro(rs: ResultSet, rows: list[Row]) -> list[Block]:
+    compared = [r for r in rows if r.holds is not None]
+    holds = sum(r.holds for r in compared)
+    seeds = rs.seeds()
+    return [
+        Heading("The thesis's chapter 9, reproduced", 1),
+        Para(
+            f"Backend `{rs.config.run.backend}`; {len(seeds)} seed(s) of the thesis grid "
+            f"({', '.join(map(str, seeds[:10]))}{' ...' if len(seeds) > 10 else ''}); "
+            f"{len(rs.runs)} complete run folders read. Every number below is computed from "
+            "the saved run records; nothing was trained for this report."
+        ),
+        Para(
+            f"Of the {len(rows)} numbers the thesis publishes in chapter 9 (digest §6), "
+            f"{len(compared)} could be compared with our runs, and {holds} of those hold: the "
+            "thesis's value lies inside the range 95 % of our seeds fall in (for a range the "
+            "thesis gives: the two ranges overlap). The thesis shows one run per setting, so "
+            "this asks whether one of our runs could have printed its number."
+        ),
+    ]
+
+
+def _comparison(rows: list[Row]) -> list[Block]:
+    return [
+        Heading("Ours beside the thesis"),
+        Para(
+            "Ours: median over seeds; the 95 % bootstrap interval of that median; the central "
+            "95 % of the seeds. Times are the wall clock of our Python loop and are not "
+            "comparable with the thesis's MATLAB times; they are listed because the thesis "
+            "lists them."
+        ),
+        comparison_table(rows),
+    ]
+
+
+def build_report(
+    results: Path, out: Path | None, config: Config, design: StudyDesign | None = None
+) -> ReportOutcome:
+    """Read the run folders under ``results`` and write the report into ``out``."""
+    results = Path(results)
+    if not results.is_dir():
+        raise NoRunsError(
+            f"results folder {results} does not exist; run `biped reproduce --results {results}` "
+            "first, or pass the --results folder your runs went to"
+        )
+    rs = load(results, config, design)
+    if not rs.seeds() and not any(
+        rs.select(rs.design.joint, "learning", rs.design.episodes, v, s)
+        for v in rs.design.variants
+        for s in rs.design.scenarios
+    ):
+        raise NoRunsError(
+            f"no complete runs of this configuration (backend {config.run.backend}) under "
+            f"{results}; run `biped reproduce --results {results}` first"
+        )
+    out = ensure_writable(Path(out) if out is not None else results / "report")
+    figs = FigureWriter(rs, out)
+    joints = list(config.joints)
+    fig_blocks = [figs.iterations(j) for j in joints]
+    fig_blocks += [figs.total_time(j, p) for j in joints for p in ("learning", "execution")]
+    fig_blocks.append(figs.random_values())
+    fig_blocks += [figs.reward(j, p) for j in joints for p in ("learning", "execution")]
+    fig_blocks.append(figs.combined("iterations", "9.29", "Iterations"))
+    fig_blocks.append(figs.combined("total_time_s", "9.30", "Total time (ms)", scale=1e3))
+    fig_blocks = [f for f in fig_blocks if f is not None]
+
+    rows = compare(rs)
+    finals = final_data(rs)
+    t913 = table_913(rs)
+    thesis_913 = _thesis_913()
+    study = forgetting_result(rs)
+    fig_forget = figs.forgetting(rs.design)
+    write_workbook(out / SUMMARY_XLSX, finals, t913, rows, study.tests, thesis_913)
+
+    blocks: list[Block] = _intro(rs, rows) + _comparison(rows)
+    blocks += [
+        Heading("Tables 9.7-9.13"),
+        Para(f"Also in `{SUMMARY_XLSX}`, in the thesis's layouts (one sheet per table)."),
+    ]
+    if t913:
+        blocks.append(t913_table(t913, thesis_913))
+    blocks += final_tables(finals)
+    blocks += physics_blocks(rs)
+    blocks += [Heading("Figures 9.13-9.30")] + fig_blocks
+    blocks += forgetting_blocks(rs, study, fig_forget)
+
+    write_text(out / REPORT_MD, to_markdown(blocks))
+    write_text(out / REPORT_HTML, to_html(blocks, "biped: the thesis reproduced", out))
+    compared = [r for r in rows if r.holds is not None]
+    n_figs = len(fig_blocks) + (fig_forget is not None)
+    log.info(
+        "report: %d figures, %d/%d values hold",
+        n_figs,
+        sum(r.holds for r in compared),
+        len(compared),
+    )
+    return ReportOutcome(
+        out, len(rs.runs), len(rs.seeds()), sum(r.holds for r in compared), len(compared), n_figs
+    )

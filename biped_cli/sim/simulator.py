@@ -1,0 +1,338 @@
+"""The simulator: one robot on a plane in its own PyBullet client, asked named questions.
+
+It loads the plane and the biped, drives joints by position control, and answers joint
+angles, torso pose, contacts, CoM, ZMP and support margin. Environments and the walking layer
+ask; they never call pybullet themselves. The client comes from ``sim.client``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from biped_cli.config.physics import PhysicsConfig
+from biped_cli.errors import ConfigError, ModelError
+from biped_cli.sim import guide, stability
+from biped_cli.sim.client import connect, pybullet, pybullet_data
+from biped_cli.sim.model import (
+    JOINT_NAMES,
+    LEG_JOINTS,
+    REQUIRED_LINKS,
+    SIDES,
+    check_urdf,
+    leg_joint_names,
+    resolve_urdf,
+)
+
+__all__ = ["Contact", "JOINT_NAMES", "Simulator", "leg_joint_names", "resolve_urdf"]
+
+
+@dataclass(frozen=True)
+class Contact:
+    """One robot-ground contact point: which link, where on the ground, how hard."""
+
+    link: str
+    position: tuple[float, float, float]
+    normal_force_n: float
+
+
+class Simulator:
+    """One robot on a plane in its own PyBullet DIRECT client."""
+
+    def __init__(self, physics: PhysicsConfig) -> None:
+        problems = physics.validate()
+        if problems:
+            raise ConfigError("; ".join(problems))
+        self.physics = physics
+        urdf = resolve_urdf(physics.urdf)
+        check_urdf(urdf)
+        self._p = connect()
+        p = self._p
+        p.setPhysicsEngineParameter(
+            fixedTimeStep=physics.time_step_s,
+            numSolverIterations=physics.solver_iterations,
+            deterministicOverlappingPairs=1,
+        )
+        p.setGravity(0.0, 0.0, -physics.gravity_mps2)
+        self._plane = p.loadURDF(str(Path(pybullet_data.getDataPath()) / "plane.urdf"))
+        flags = (
+            p.URDF_USE_INERTIA_FROM_FILE
+            | p.URDF_USE_SELF_COLLISION
+            | p.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
+        )
+        try:
+            self._robot = p.loadURDF(str(urdf), [0.0, 0.0, 0.0], flags=flags)
+        except pybullet.error:
+            self.close()
+            raise ModelError(f"PyBullet could not load the URDF file {urdf}") from None
+        self._index_model(urdf)
+        self._mass_links = [-1] + list(range(p.getNumJoints(self._robot)))
+        self._masses = np.array([p.getDynamicsInfo(self._robot, i)[0] for i in self._mass_links])
+        self._apply_dynamics()
+        self._targets: dict[str, float] = {}
+        self._saved: dict[int, tuple[dict[str, float], int]] = {}
+        self._steps = 0
+        self.steps_taken = 0  # every step ever taken; unlike sim_time_s, not restored
+        self._guide = None
+
+    # ----------------------------------------------------------------- set-up
+    def _index_model(self, urdf: Path) -> None:
+        """Name → index maps of joints and links; ModelError if the biped's parts are missing."""
+        p = self._p
+        self._joint: dict[str, int] = {}
+        self._link: dict[str, int] = {"torso": -1}
+        self._limits: dict[str, tuple[float, float]] = {}
+        self._effort: dict[str, float] = {}
+        for j in range(p.getNumJoints(self._robot)):
+            info = p.getJointInfo(self._robot, j)
+            name, link = info[1].decode(), info[12].decode()
+            self._link[link] = j
+            if info[2] == p.JOINT_REVOLUTE:
+                self._joint[name] = j
+                self._limits[name] = (info[8], info[9])
+                self._effort[name] = info[10]
+        missing = [n for n in JOINT_NAMES if n not in self._joint]
+        if missing:
+            self.close()
+            raise ModelError(
+                f"URDF {urdf} lacks joint {missing[0]}; it has: {', '.join(self._joint) or 'none'}"
+            )
+        missing = [n for n in REQUIRED_LINKS if n not in self._link]
+        if missing:
+            self.close()
+            raise ModelError(
+                f"URDF {urdf} lacks link {missing[0]}; it has: {', '.join(self._link)}"
+            )
+        self._indices = [self._joint[n] for n in JOINT_NAMES]
+        for i, n in enumerate(LEG_JOINTS):
+            for side in SIDES:
+                name = f"{side}_{n}"
+                urdf_cap = self._effort[name]
+                cap = self.physics.effort_limits_n_m[i]
+                self._effort[name] = min(cap, urdf_cap) if urdf_cap > 0 else cap
+
+    def _apply_dynamics(self) -> None:
+        p, ph = self._p, self.physics
+        contact = {}
+        if ph.contact_stiffness_n_per_m > 0:
+            contact = dict(
+                contactStiffness=ph.contact_stiffness_n_per_m,
+                contactDamping=ph.contact_damping_n_s_per_m,
+            )
+        p.changeDynamics(self._plane, -1, lateralFriction=ph.lateral_friction, **contact)
+        for link in self._mass_links:
+            p.changeDynamics(self._robot, link, lateralFriction=ph.lateral_friction, **contact)
+        for name in JOINT_NAMES:
+            p.changeDynamics(self._robot, self._joint[name], jointDamping=ph.joint_damping_n_m_s)
+
+    def joint_index(self, name: str) -> int:
+        """PyBullet index of a named joint; ModelError naming the known joints otherwise."""
+        try:
+            return self._joint[name]
+        except KeyError:
+            raise ModelError(
+                f"unknown joint {name!r}; the model has: {', '.join(self._joint)}"
+            ) from None
+
+    def joint_limits_deg(self, name: str) -> tuple[float, float]:
+        """URDF lower/upper limit of a joint (deg)."""
+        lo, hi = self._limits[self._joint_name(name)]
+        return math.degrees(lo), math.degrees(hi)
+
+    def _joint_name(self, name: str) -> str:
+        self.joint_index(name)
+        return name
+
+    def place(self, angles_deg: dict[str, float], foot: str, foot_xy: tuple[float, float]) -> None:
+        """Teleport the robot to a pose with `foot`'s sole flat on the ground at `foot_xy`.
+
+        Construction only: it uses PyBullet's reset functions, which are not part of a
+        reproducible episode. Episodes start from `restore()` of a state saved after this; a
+        walk starts from it and is never reset again.
+        """
+        guide.place(self._p, self._robot, self._joint, self._link[foot], angles_deg, foot_xy)
+        self.set_targets(angles_deg)
+
+    def add_sagittal_guide(self) -> None:
+        """Hold the torso in its current sagittal plane, like a planarizing boom (see
+        ``sim.guide``). Call once, after `place()`."""
+        self._guide = guide.add_sagittal_guide(self._p, self._robot)
+
+    # ---------------------------------------------------------------- control
+    def set_targets(self, angles_deg: dict[str, float]) -> None:
+        """Hold the named joints at these angles (deg) by position control within effort limits."""
+        self._targets.update({n: float(d) for n, d in angles_deg.items()})
+        self._command(list(angles_deg))
+
+    def target_deg(self, name: str) -> float:
+        """The angle (deg) a joint is currently commanded to."""
+        return self._targets[self._joint_name(name)]
+
+    def _command(self, names: list[str]) -> None:
+        ph = self.physics
+        for n in names:
+            self._p.setJointMotorControl2(
+                self._robot,
+                self.joint_index(n),
+                pybullet.POSITION_CONTROL,
+                targetPosition=math.radians(self._targets[n]),
+                force=self._effort[n],
+                positionGain=ph.position_gain,
+                velocityGain=ph.velocity_gain,
+                maxVelocity=ph.max_joint_speed_rad_s,
+            )
+
+    def step(self, n: int = 1) -> None:
+        """Advance the simulation by n fixed time steps."""
+        step = self._p.stepSimulation
+        for _ in range(n):
+            step()
+        self._steps += n
+        self.steps_taken += n
+
+    @property
+    def sim_time_s(self) -> float:
+        """Simulated time since construction (s); restored together with the state."""
+        return self._steps * self.physics.time_step_s
+
+    def save(self) -> int:
+        """Snapshot the full physics state and the motor targets; returns a handle."""
+        sid = self._p.saveState()
+        self._saved[sid] = (dict(self._targets), self._steps)
+        return sid
+
+    def restore(self, handle: int) -> None:
+        """Return exactly to a saved snapshot (positions, velocities, contacts, targets)."""
+        targets, steps = self._saved[handle]
+        self._p.restoreState(stateId=handle)
+        self._targets = dict(targets)
+        self._steps = steps
+        self._command(list(self._targets))
+
+    def forget(self, handle: int) -> None:
+        """Free a saved snapshot."""
+        if self._saved.pop(handle, None) is not None:
+            self._p.removeState(handle)
+
+    # ---------------------------------------------------------------- queries
+    def joint_angles_deg(self) -> dict[str, float]:
+        """Measured angle (deg) of every actuated joint, by URDF name."""
+        states = self._p.getJointStates(self._robot, self._indices)
+        return {n: math.degrees(s[0]) for n, s in zip(JOINT_NAMES, states)}
+
+    def joint_angle_deg(self, name: str) -> float:
+        """Measured angle (deg) of one joint."""
+        return math.degrees(self._p.getJointState(self._robot, self.joint_index(name))[0])
+
+    def joint_velocity(self, name: str) -> float:
+        """Measured angular velocity (rad/s) of one joint."""
+        return self._p.getJointState(self._robot, self.joint_index(name))[1]
+
+    def max_joint_speed(self) -> float:
+        """Largest absolute joint velocity (rad/s) over all actuated joints."""
+        states = self._p.getJointStates(self._robot, self._indices)
+        return max(abs(s[1]) for s in states)
+
+    def joint_torque(self, name: str) -> float:
+        """Motor torque (N m) applied to a joint in the last step."""
+        return self._p.getJointState(self._robot, self.joint_index(name))[3]
+
+    def torso_pose(self) -> tuple[tuple[float, float, float], float]:
+        """Torso position (m) and its tilt from vertical (deg)."""
+        pos, orn = self._p.getBasePositionAndOrientation(self._robot)
+        m = self._p.getMatrixFromQuaternion(orn)
+        return tuple(pos), math.degrees(math.acos(max(-1.0, min(1.0, m[8]))))
+
+    def torso_velocity(self) -> tuple[np.ndarray, np.ndarray]:
+        """Torso linear (m/s) and angular (rad/s) velocity, world frame."""
+        lin, ang = self._p.getBaseVelocity(self._robot)
+        return np.array(lin), np.array(ang)
+
+    def torso_height(self) -> float:
+        """Height (m) of the torso origin above the ground."""
+        return self._p.getBasePositionAndOrientation(self._robot)[0][2]
+
+    def link_position(self, link: str) -> np.ndarray:
+        """World position (m) of a link's centre of mass."""
+        if link == "torso":
+            return np.array(self._p.getBasePositionAndOrientation(self._robot)[0])
+        if link not in self._link:
+            raise ModelError(f"unknown link {link!r}; the model has: {', '.join(self._link)}")
+        return np.array(
+            self._p.getLinkState(self._robot, self._link[link], computeForwardKinematics=1)[0]
+        )
+
+    def sole_center(self, foot: str) -> np.ndarray:
+        """World (x, y) of a foot's sole centre."""
+        return self.link_position(f"{foot}_foot")[:2]
+
+    def center_of_mass(self) -> np.ndarray:
+        """Whole-robot centre of mass (m, world frame)."""
+        base = self._p.getBasePositionAndOrientation(self._robot)[0]
+        links = self._p.getLinkStates(self._robot, self._mass_links[1:], computeForwardKinematics=1)
+        pos = np.array([base] + [s[0] for s in links])
+        return self._masses @ pos / self._masses.sum()
+
+    def foot_contacts(self) -> list[Contact]:
+        """Contacts between the robot and the ground (any link, named)."""
+        names = {v: k for k, v in self._link.items()}
+        return [
+            Contact(names[c[3]], tuple(c[6]), c[9])
+            for c in self._p.getContactPoints(bodyA=self._robot, bodyB=self._plane)
+            if c[9] > 0.0
+        ]
+
+    def zmp(self) -> np.ndarray | None:
+        """ZMP (x, y) as the centre of pressure of the ground normal forces; None if airborne."""
+        contacts = self.foot_contacts()
+        if not contacts:
+            return None
+        return stability.center_of_pressure(
+            np.array([c.position for c in contacts]), np.array([c.normal_force_n for c in contacts])
+        )
+
+    def support_polygon(self) -> np.ndarray:
+        """Convex hull (counter-clockwise (x, y) vertices) of the ground contact points."""
+        contacts = self.foot_contacts()
+        return stability.convex_hull(np.array([c.position[:2] for c in contacts]).reshape(-1, 2))
+
+    def support_state(self) -> tuple[np.ndarray | None, np.ndarray, float]:
+        """ZMP, support polygon and signed margin (m, + inside) from one contact query."""
+        contacts = self.foot_contacts()
+        if not contacts:
+            return None, np.zeros((0, 2)), float("-inf")
+        pts = np.array([c.position for c in contacts])
+        zmp = stability.center_of_pressure(pts, np.array([c.normal_force_n for c in contacts]))
+        hull = stability.convex_hull(pts[:, :2])
+        margin = float("-inf") if zmp is None else stability.signed_distance(zmp, hull)
+        return zmp, hull, margin
+
+    def support_margin(self) -> float:
+        """Signed distance (m) of the ZMP to the support polygon's edge: + inside, -inf airborne."""
+        return self.support_state()[2]
+
+    def camera_pose(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Camera position, viewing direction and up vector (world frame) of `camera_link`."""
+        state = self._p.getLinkState(
+            self._robot, self._link["camera_link"], computeForwardKinematics=1
+        )
+        m = np.array(self._p.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        return np.array(state[4]), m[:, 0], m[:, 2]
+
+    def close(self) -> None:
+        """Disconnect the client; the simulator is unusable afterwards."""
+        if getattr(self, "_p", None) is not None:
+            try:
+                self._p.disconnect()
+            except pybullet.error:
+                pass
+            self._p = None
+
+    def __enter__(self) -> Simulator:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
