@@ -9,7 +9,7 @@ import argparse
 
 import numpy as np
 
-from biped_cli.config.schema import resolve
+from biped_cli.config import resolve
 from biped_cli.experiments.single import simulate
 
 GRID = {"run": {"backend": "grid"}}

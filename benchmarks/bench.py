@@ -19,7 +19,7 @@ from pathlib import Path
 
 from measure import run_process
 
-from biped_cli.config.schema import resolve
+from biped_cli.config import resolve
 from biped_cli.envs import make_env
 from biped_cli.learning.records import StepLog
 from biped_cli.learning.runner import Rngs, learn

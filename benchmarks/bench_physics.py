@@ -21,7 +21,7 @@ from pathlib import Path
 
 from measure import run_process
 
-from biped_cli.config import schema as config_mod
+import biped_cli.config as config_mod
 from biped_cli.envs.physics import PyBulletJointEnv
 from biped_cli.learning.runner import Rngs, learn
 from biped_cli.sim.simulator import Simulator

@@ -17,7 +17,7 @@ import time
 import numpy as np
 from joblib import Parallel, delayed
 
-from biped_cli.config.schema import resolve
+from biped_cli.config import resolve
 from biped_cli.errors import ModelError
 from biped_cli.experiments.single import simulate
 

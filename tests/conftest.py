@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from biped_cli.config.schema import resolve
+from biped_cli.config import resolve
 
 ROOT = Path(__file__).resolve().parent.parent
 os.environ.setdefault("MPLBACKEND", "Agg")

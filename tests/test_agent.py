@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from biped_cli.config.schema import AgentConfig
+from biped_cli.config import AgentConfig
 from biped_cli.learning.agent import QAgent
 
 

@@ -3,7 +3,7 @@
 import pytest
 from conftest import ROOT
 
-from biped_cli.config.schema import Config, dump_yaml, resolve
+from biped_cli.config import Config, dump_yaml, resolve
 from biped_cli.errors import ConfigError
 
 

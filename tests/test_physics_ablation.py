@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 from openpyxl import load_workbook
 
-from biped_cli.config.schema import resolve
+from biped_cli.config import resolve
 from biped_cli.experiments.single import simulate
 from biped_cli.outputs.workbooks import INTERMEDIATE_HEADERS, PHYSICS_HEADERS, write_intermediate
 

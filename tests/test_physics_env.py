@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from biped_cli.config import schema as config_mod
+import biped_cli.config as config_mod
 from biped_cli.envs.base import PHYSICS_COLUMNS
 from biped_cli.envs.physics import PyBulletJointEnv
 from biped_cli.errors import ConfigError, ModelError

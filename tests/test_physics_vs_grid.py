@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from openpyxl import load_workbook
 
-from biped_cli.config.schema import resolve
+from biped_cli.config import resolve
 from biped_cli.experiments.single import simulate
 from biped_cli.outputs.workbooks import INTERMEDIATE_HEADERS, PHYSICS_HEADERS, write_intermediate
 

@@ -7,7 +7,7 @@ import pytest
 from matplotlib.image import imread
 from openpyxl import load_workbook
 
-from biped_cli.config.schema import resolve
+from biped_cli.config import resolve
 from biped_cli.experiments.forgetting import (
     StudyDesign,
     episodes_to_converge,

@@ -2,7 +2,7 @@
 
 import pandas as pd
 
-from biped_cli.config.schema import resolve
+from biped_cli.config import resolve
 from biped_cli.report.data import load
 from biped_cli.report.physics import HEADER, physics_rows
 

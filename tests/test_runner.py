@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 from conftest import ROOT
 
-from biped_cli.config.schema import resolve
+from biped_cli.config import resolve
 from biped_cli.envs import make_env
 from biped_cli.learning.records import TIMING_COLUMNS
 from biped_cli.learning.runner import Rngs, execute, learn

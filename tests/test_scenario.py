@@ -5,7 +5,7 @@ import json
 import cv2
 import numpy as np
 
-from biped_cli.config.schema import resolve
+from biped_cli.config import resolve
 from biped_cli.experiments.detection import scenario_key
 from biped_cli.experiments.scenario import run_in_scenario
 from biped_cli.experiments.single import RunRequest

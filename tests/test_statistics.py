@@ -11,7 +11,7 @@ SEEDS = range(50)
 
 @pytest.fixture(scope="module")
 def sweeps():
-    from biped_cli.config.schema import resolve
+    from biped_cli.config import resolve
 
     cfg = resolve(None, {"run": {"backend": "grid"}})
     out = {}

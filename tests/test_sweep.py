@@ -24,7 +24,7 @@ SCRIPT = textwrap.dedent(
     import sys, time
     from pathlib import Path
     from biped_cli.experiments import sweep
-    from biped_cli.config.schema import resolve
+    from biped_cli.config import resolve
 
     slow = float(sys.argv[2])
     inner = sweep._run_one

@@ -19,7 +19,7 @@ N = 12
 
 @pytest.fixture(scope="module")
 def written(tmp_path_factory):
-    from biped_cli.config.schema import resolve
+    from biped_cli.config import resolve
 
     cfg = resolve(None, {"run": {"backend": "grid"}})
     rec = learn(make_env(cfg, "hip"), cfg, N, Rngs.from_seed(3, "hip")).records

@@ -2,21 +2,33 @@
 
 from __future__ import annotations
 
-import json
 import shlex
 import sys
-from contextlib import contextmanager
-from dataclasses import replace
 from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from biped_cli import __version__
-from biped_cli.config.schema import dump_yaml, resolve
-from biped_cli.errors import BipedError, ConfigError
+from biped_cli.cli.console import out, progress_bar
+from biped_cli.cli.options import (
+    SCENARIO_HELP,
+    Backend,
+    Ball,
+    ConfigFile,
+    Joint,
+    Quiet,
+    ReportOut,
+    Results,
+    Rotation,
+    Seed,
+    Store,
+    Strides,
+    TableStrides,
+    opt,
+)
+from biped_cli.config import dump_yaml, resolve
+from biped_cli.errors import BipedError
 
 app = typer.Typer(
     name="biped",
@@ -27,140 +39,32 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     rich_markup_mode=None,  # help texts show [brackets] literally: they name config keys
 )
-err = Console(stderr=True)
-out = Console(soft_wrap=True)
-
-# -- shared options --------------------------------------------------------------------
-
-
-def _opt(help: str, metavar: str | None = None, *names: str, **kw):
-    """A Typer option with no default shown (its default is the config's or none)."""
-    return typer.Option(*names, metavar=metavar, help=help, show_default=False, **kw)
-
-
-Joint = Annotated[
-    str,
-    typer.Option(
-        "--joint",
-        "-j",
-        metavar="JOINT",
-        help="Joint: hip, knee or ankle (any joint named in the config), or all (hip, knee, "
-        "ankle of one leg, then the other).",
-        show_default=False,
-    ),
-]
-Strides = Annotated[
-    int,
-    typer.Option(
-        "--strides",
-        "-n",
-        min=1,
-        metavar="N",
-        help="Episodes ('strides') to run; the thesis uses 25, 50, 75, 100, 150, 200.",
-    ),
-]
-Seed = Annotated[
-    int | None, _opt("Seed of every random draw [config run.seed, default 0].", "S", min=0)
-]
-ConfigFile = Annotated[
-    Path | None,
-    typer.Option(
-        "--config",
-        "-c",
-        metavar="FILE",
-        help="YAML config layered over the embedded thesis defaults (see configs/).",
-        show_default=False,
-    ),
-]
-Results = Annotated[Path, typer.Option(metavar="DIR", help="Folder for run folders.")]
-Store = Annotated[
-    Path | None, _opt("Lookup store (SQLite) [default: RESULTS/lookup.sqlite].", "FILE")
-]
-Backend = Annotated[
-    str | None,
-    _opt("grid (exact thesis replica) or pybullet (physics) [config run.backend].", "BACKEND"),
-]
-SCENARIO_HELP = (
-    "Scenario key of the lookup store [config run.scenario, default 'default']. 'auto' detects "
-    "the ball with the torso camera and keys the tables by its position."
-)
-Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")]
-
 
 def _config(config: Path | None, **run):
     return resolve(config, {"run": run})
 
 
-@contextmanager
-def _progress(total: int | None, label: str, quiet: bool):
-    """A rich progress bar on stderr (episodes of a run, or runs of a sweep).
-
-    It starts at the first update and is left out when quiet or when stderr is no terminal
-    (no bar, and no stray blank line, in logs and pipes).
-    """
-    if quiet or not err.is_terminal:
-        yield None
-        return
-    bar = Progress(
-        TextColumn("[bold]{task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        console=err,
-        transient=True,
-    )
-    task = bar.add_task(label, total=total)
-
-    def update(done: int, of: int | None = None) -> None:
-        if not bar.live.is_started:
-            bar.start()
-        bar.update(task, completed=done, **({"total": of} if of is not None else {}))
-
-    try:
-        yield update
-    finally:
-        if bar.live.is_started:
-            bar.stop()
+def _learn_hint() -> str:
+    """This command line as the ``biped learn`` that stores the table it needs."""
+    args = sys.argv[1:]
+    if not args or args[0] != "execute":
+        return ""
+    args = ["learn", *args[1:]]
+    if "--table-strides" in args:  # learn the table with the strides execution asks for
+        k = args.index("--table-strides")
+        n = args[k + 1 : k + 2]
+        del args[k : k + 2]
+        for flag in ("--strides", "-n"):
+            if flag in args and n:
+                args[args.index(flag) + 1] = n[0]
+    return shlex.join(["biped", *args])
 
 
-Ball = Annotated[
-    tuple[float, float] | None,
-    typer.Option(
-        metavar="X Y",
-        help="Ball position on the ground, world metres "
-        "[config vision.ball_default_xy, default 1.5 0].",
-        show_default=False,
-    ),
-]
-Rotation = Annotated[
-    float, typer.Option(metavar="DEG", help="In-plane rotation of the ball (deg).")
-]
-TableStrides = Annotated[
-    int | None,
-    typer.Option(
-        min=1,
-        metavar="N",
-        help="Use the table learned with N strides [default: the newest].",
-        show_default=False,
-    ),
-]
-
-
-def _run_phase(
-    phase: str,
-    joint: str,
-    strides: int,
-    quiet: bool,
-    config: Path | None,
-    results: Path,
-    store: Path | None,
-    ball=None,
-    rotation: float = 0.0,
-    table_strides: int | None = None,
-    **run,
-) -> None:
-    from biped_cli.experiments.scenario import run_in_scenario
-    from biped_cli.experiments.single import RunRequest
+def _run_phase(phase: str, joint: str, strides: int, quiet: bool, config: Path | None,
+               results: Path, store: Path | None, ball=None, rotation: float = 0.0,
+               table_strides: int | None = None, **run) -> None:
+    from biped_cli.experiments.request import RunRequest
+    from biped_cli.experiments.scenario import describe, run_in_scenario
 
     cfg = _config(config, **run)
     req = RunRequest(
@@ -171,39 +75,14 @@ def _run_phase(
         store=store or results / "lookup.sqlite",
         command=_command_line(),
         table_strides=table_strides,
+        learn_hint=_learn_hint(),
     )
     total = strides * (2 * len(cfg.joints) if joint == "all" else 1)
-    with _progress(total, f"{joint} {phase}", quiet) as progress:
-        seen, outcomes = run_in_scenario(
-            cfg, req, progress, str(config) if config else None, ball, rotation
-        )
-    if quiet:
-        return
-    if seen is not None:
-        loc = seen.summary["localization"] or {}
-        xyz = loc.get("world_xyz_m") or [float("nan")] * 2
-        out.print(
-            f"ball at x={xyz[0]:.2f} y={xyz[1]:.2f} m -> scenario {seen.scenario}"
-            + (" (new: learned from scratch)" if len(outcomes) > 1 else "")
-        )
-    for outcome in outcomes:
-        if joint == "all":
-            parts = json.loads((outcome.folder / "run.json").read_text())["parts"]
-            for name, p in parts.items():
-                out.print(
-                    f"{name}: iterations first {p['first_iterations']}, min "
-                    f"{p['min_iterations']}, max {p['max_iterations']}; goal at "
-                    f"{p['goal_angle_deg']:.1f} deg"
-                )
-            out.print(f"wrote {outcome.folder}")
-            continue
-        h = outcome.records.episodes["iterations"]
-        info = outcome.folder.name.split("-")[1]
-        out.print(
-            f"{joint} {info}: {len(h)} episodes, iterations first {h.iloc[0]}, "
-            f"min {h.min()}, max {h.max()}; {outcome.timings_s['run_s']:.2f} s"
-        )
-        out.print(f"wrote {outcome.folder}")
+    with progress_bar(total, f"{joint} {phase}", quiet) as progress:
+        seen, outcomes = run_in_scenario(cfg, req, progress, ball, rotation)
+    if not quiet:
+        for line in describe(seen, outcomes):
+            out.print(line)
 
 
 @app.command()
@@ -215,7 +94,7 @@ def learn(
     results: Results = Path("results"),
     store: Store = None,
     backend: Backend = None,
-    scenario: Annotated[str | None, _opt(SCENARIO_HELP, "NAME")] = None,
+    scenario: Annotated[str | None, opt(SCENARIO_HELP, "NAME")] = None,
     ball: Ball = None,
     rotation: Rotation = 0.0,
     quiet: Quiet = False,
@@ -247,7 +126,7 @@ def execute(
     store: Store = None,
     backend: Backend = None,
     scenario: Annotated[
-        str | None, _opt(SCENARIO_HELP + " A new scenario is learned first.", "NAME")
+        str | None, opt(SCENARIO_HELP + " A new scenario is learned first.", "NAME")
     ] = None,
     ball: Ball = None,
     rotation: Rotation = 0.0,
@@ -276,49 +155,28 @@ def execute(
 def detect(
     ball: Ball = None,
     rotation: Rotation = 0.0,
-    scene: Annotated[Path | None, _opt("Your own scene image instead of a rendered one.",
+    scene: Annotated[Path | None, opt("Your own scene image instead of a rendered one.",
                                        "PHOTO")] = None,
-    reference: Annotated[Path | None, _opt("Reference image of the ball [default: the "
+    reference: Annotated[Path | None, opt("Reference image of the ball [default: the "
                                            "shipped rendered one].", "BALL")] = None,
-    detector: Annotated[str | None, _opt("orb, sift, or surf where the installed OpenCV has "
+    detector: Annotated[str | None, opt("orb, sift, or surf where the installed OpenCV has "
                                          "it [config vision.detector].", "NAME")] = None,
-    camera_height: Annotated[float | None, _opt("Camera height above the ground (m), for "
+    camera_height: Annotated[float | None, opt("Camera height above the ground (m), for "
                                                 "metres from a photo.", "M")] = None,
-    camera_pitch: Annotated[float | None, _opt("Camera pitch below the horizon (deg), for "
+    camera_pitch: Annotated[float | None, opt("Camera pitch below the horizon (deg), for "
                                                "metres from a photo.", "DEG")] = None,
     config: ConfigFile = None,
     results: Results = Path("results"),
     quiet: Quiet = False,
 ) -> None:
     """Find the soccer ball in the torso camera's view (or a photo) by feature matching."""
-    from biped_cli.experiments.detection import run_detection
-    from biped_cli.experiments.runfolder import ensure_writable
-    from biped_cli.experiments.scenario import detection_folder
+    from biped_cli.experiments.scenario import detect_ball
 
-    cfg = _config(config)
-    vision_cfg = cfg.vision if detector is None else replace(cfg.vision, detector=detector)
-    problems = vision_cfg.validate()
-    if problems:
-        raise ConfigError(problems[0])
+    cfg = resolve(config, {"vision": {"detector": detector}})
     camera = {
         k: v for k, v in (("height_m", camera_height), ("pitch_deg", camera_pitch)) if v is not None
     }
-    ensure_writable(results)
-    xy = tuple(vision_cfg.ball_default_xy if ball is None else ball)
-    folder = (
-        results / f"detect-{scene.stem}"
-        if scene is not None
-        else detection_folder(results, xy, rotation)
-    )
-    summary = run_detection(
-        vision_cfg,
-        ball_xy=xy,
-        rotation_deg=rotation,
-        out_dir=folder,
-        scene_path=scene,
-        reference_path=reference,
-        camera_params=camera or None,
-    )
+    summary, folder = detect_ball(cfg.vision, results, ball, rotation, scene, reference, camera)
     if quiet:
         return
     det, loc = summary["detection"], summary["localization"] or {}
@@ -399,15 +257,6 @@ def main(argv: list[str] | None = None) -> int:
     return int(code or 0)
 
 
-# -- reproduce / report --------------------------------------------------------------
-ReportOut = Annotated[
-    Path | None,
-    typer.Option(
-        "--out", metavar="DIR", help="Report folder (default: RESULTS/report).", show_default=False
-    ),
-]
-
-
 @app.command()
 def reproduce(
     seeds: Annotated[
@@ -465,7 +314,7 @@ def reproduce(
         command=_command_line(),
     )
     where = report_dir or results / "report"
-    with _progress(None, "runs", quiet) as progress:
+    with progress_bar(None, "runs", quiet) as progress:
         summary = run_sweep(cfg, opts, progress, where if report else None)
     if not quiet:
         out.print(f"{summary.total} runs: {summary.ran} ran, {summary.skipped} already complete")

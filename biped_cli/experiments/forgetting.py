@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from biped_cli.config.schema import AGENT_VARIANTS, Config, final_goal, validate
+from biped_cli.config import AGENT_VARIANTS, Config, final_goal, validate
 
 SCENARIOS = ("static", "goal-nearer", "goal-farther")
 SCENARIO_NOTES = {

@@ -11,17 +11,10 @@ folder holds a sub-folder per leg and joint with that joint's records, workbooks
 from __future__ import annotations
 
 from biped_cli.atomic import atomic_dir
-from biped_cli.config.schema import LEGS, Config
+from biped_cli.config import LEGS, Config
+from biped_cli.experiments.request import RunOutcome, RunRequest, check_request, run_info
 from biped_cli.experiments.runfolder import ensure_writable, now, run_name, write_metadata
-from biped_cli.experiments.single import (
-    RunOutcome,
-    RunRequest,
-    find_table,
-    headline,
-    simulate,
-    store_key,
-    write_outputs,
-)
+from biped_cli.experiments.single import find_table, headline, simulate, store_key, write_outputs
 from biped_cli.learning.records import RunRecords
 from biped_cli.learning.runner import Progress
 from biped_cli.learning.store import LookupStore
@@ -52,22 +45,15 @@ def _offset(progress: Progress | None, done: int):
     return lambda episodes: progress(done + episodes)
 
 
-def run_all(
-    config: Config,
-    req: RunRequest,
-    progress: Progress | None = None,
-    config_path: str | None = None,
-) -> RunOutcome:
+def run_all(config: Config, req: RunRequest, progress: Progress | None = None) -> RunOutcome:
     """Every joint of both legs, hierarchically, into one run folder."""
-    from biped_cli.experiments.single import check_request
-
     for joint in config.joints:  # the per-joint checks, before anything runs
-        check_request(config, RunRequest(joint, req.phase, req.strides, req.results, req.store))
+        check_request(config, req, joint)
     store = LookupStore(req.store)
     tables = {}
     if req.phase == "execution":
         tables = {
-            (leg, joint): find_table(config, req, joint, leg, config_path)
+            (leg, joint): find_table(config, req, joint, leg)
             for leg in leg_order(config)
             for joint in config.joints
         }
@@ -112,24 +98,14 @@ def run_all(
             timings[name].update(
                 write_outputs(sub, records, config, joint, req.phase, req.strides, req.workbooks)
             )
-        info = {
-            "status": "complete",
-            "joint": "all",
-            "phase": req.phase,
-            "strides": req.strides,
-            "scenario": config.run.scenario,
-            "legs": list(leg_order(config)),
-            "joints": list(config.joints),
-            "backend": config.run.backend,
-            "fingerprints": {j: config.fingerprint(j) for j in config.joints},
-            "store": str(req.store),
-            "started": started,
-            "finished": now(),
-            "timings_s": timings,
-            "parts": summaries,
-        }
-        if req.provenance:
-            info["provenance"] = req.provenance
+        info = run_info(
+            config, req, started,
+            legs=list(leg_order(config)),
+            joints=list(config.joints),
+            fingerprints={j: config.fingerprint(j) for j in config.joints},
+            timings_s=timings,
+            parts=summaries,
+        )
         write_metadata(tmp, config, req.command, info)
         if req.phase == "learning":
             for (leg, joint), table in learned.items():
@@ -141,4 +117,6 @@ def run_all(
                     f"{folder}/{leg}-{joint}",
                 )
     first = parts[f"{leg_order(config)[0]}-{next(iter(config.joints))}"]
-    return RunOutcome(folder, first, {"run_s": sum(t["run_s"] for t in timings.values())})
+    return RunOutcome(
+        folder, first, {"run_s": sum(t["run_s"] for t in timings.values())}, info
+    )

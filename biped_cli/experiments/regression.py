@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from biped_cli.atomic import write_text
-from biped_cli.config.schema import resolve
+from biped_cli.config import resolve
 from biped_cli.experiments.sweep import JOINTS, SweepOptions, execute_plan, plan
 from biped_cli.report.data import ResultSet, load
 

@@ -12,7 +12,7 @@ from importlib import metadata
 from pathlib import Path
 
 from biped_cli.atomic import write_text
-from biped_cli.config.schema import Config, dump_yaml
+from biped_cli.config import Config, dump_yaml
 from biped_cli.errors import OutputError
 
 PACKAGES = (

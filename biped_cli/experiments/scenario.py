@@ -10,7 +10,8 @@ import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
-from biped_cli.config.schema import Config
+from biped_cli.config import Config
+from biped_cli.experiments.dispatch import has_table, run
 
 AUTO = "auto"
 
@@ -28,6 +29,27 @@ def detection_folder(results: Path, ball_xy, rotation_deg: float) -> Path:
     """Where a rendered-scene detection writes its figures: named by the requested ball pose."""
     x, y = (float(v) for v in ball_xy)
     return Path(results) / f"detect-ball-x{x:.2f}-y{y:.2f}-r{rotation_deg:g}"
+
+
+def detect_ball(vision, results: Path, ball_xy=None, rotation_deg: float = 0.0,
+                scene_path: Path | None = None, reference_path: Path | None = None,
+                camera: dict | None = None) -> tuple[dict, Path]:
+    """``biped detect``: find the ball in a rendered view or a photo; (summary, folder)."""
+    from biped_cli.experiments.detection import run_detection  # OpenCV only when asked
+    from biped_cli.experiments.runfolder import ensure_writable
+
+    ensure_writable(results)
+    xy = tuple(vision.ball_default_xy if ball_xy is None else ball_xy)
+    folder = (
+        Path(results) / f"detect-{scene_path.stem}"
+        if scene_path is not None
+        else detection_folder(results, xy, rotation_deg)
+    )
+    summary = run_detection(
+        vision, ball_xy=xy, rotation_deg=rotation_deg, out_dir=folder, scene_path=scene_path,
+        reference_path=reference_path, camera_params=camera or None,
+    )
+    return summary, folder
 
 
 def sight(config: Config, results: Path, ball_xy=None, rotation_deg: float = 0.0) -> Sighting:
@@ -48,23 +70,14 @@ def with_scenario(config: Config, scenario: str) -> Config:
     return dataclasses.replace(config, run=dataclasses.replace(config.run, scenario=scenario))
 
 
-def run_in_scenario(
-    config: Config,
-    req,
-    progress=None,
-    config_path: str | None = None,
-    ball_xy=None,
-    rotation_deg: float = 0.0,
-):
+def run_in_scenario(config: Config, req, progress=None, ball_xy=None, rotation_deg: float = 0.0):
     """Run ``req``; with scenario ``auto``, detect the ball first and key the tables by it.
 
     An execution run in a scenario never seen before learns it from scratch first (thesis
     9.4.3). Returns (sighting or None, outcomes in the order they ran).
     """
-    from biped_cli.experiments.single import has_table, run
-
     if config.run.scenario != AUTO:
-        return None, [run(config, req, progress, config_path)]
+        return None, [run(config, req, progress)]
     seen = sight(config, req.results, ball_xy, rotation_deg)
     config = with_scenario(config, seen.scenario)
     keep = ("found", "detector", "localization", "scenario", "time_ms")
@@ -80,6 +93,35 @@ def run_in_scenario(
         learn_req = dataclasses.replace(
             req, phase="learning", strides=req.table_strides or req.strides
         )
-        outcomes.append(run(config, learn_req, progress, config_path))
-    outcomes.append(run(config, req, progress, config_path))
+        outcomes.append(run(config, learn_req, progress))
+    outcomes.append(run(config, req, progress))
     return seen, outcomes
+
+
+def describe(seen: Sighting | None, outcomes) -> list[str]:
+    """What the console says about a run (or a sighting and its runs), from their run.json."""
+    lines = []
+    if seen is not None:
+        loc = seen.summary["localization"] or {}
+        xyz = loc.get("world_xyz_m") or [float("nan")] * 2
+        lines.append(
+            f"ball at x={xyz[0]:.2f} y={xyz[1]:.2f} m -> scenario {seen.scenario}"
+            + (" (new: learned from scratch)" if len(outcomes) > 1 else "")
+        )
+    for outcome in outcomes:
+        info = outcome.info
+        for name, p in info.get("parts", {}).items():
+            lines.append(
+                f"{name}: iterations first {p['first_iterations']}, min "
+                f"{p['min_iterations']}, max {p['max_iterations']}; goal at "
+                f"{p['goal_angle_deg']:.1f} deg"
+            )
+        if "summary" in info:
+            h = info["summary"]
+            lines.append(
+                f"{info['joint']} {info['phase']}: {h['episodes']} episodes, iterations first "
+                f"{h['first_iterations']}, min {h['min_iterations']}, max {h['max_iterations']}; "
+                f"{outcome.timings_s['run_s']:.2f} s"
+            )
+        lines.append(f"wrote {outcome.folder}")
+    return lines

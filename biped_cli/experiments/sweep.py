@@ -20,7 +20,7 @@ from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from biped_cli.config.schema import Config, validate
+from biped_cli.config import Config, validate
 from biped_cli.errors import BipedError
 from biped_cli.experiments.forgetting import StudyDesign, study_config
 from biped_cli.experiments.runfolder import read_run, run_name
@@ -168,7 +168,8 @@ def _store_has(spec: RunSpec) -> bool:
 
 
 def _run_one(spec: RunSpec, command: str) -> None:
-    from biped_cli.experiments.single import RunRequest, run
+    from biped_cli.experiments.dispatch import run
+    from biped_cli.experiments.request import RunRequest
 
     req = RunRequest(
         joint=spec.joint,

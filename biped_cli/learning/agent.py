@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from biped_cli.config.schema import AgentConfig
+from biped_cli.config import AgentConfig
 
 _BLOCK = 4096  # uniforms drawn per refill; one Generator call per block keeps steps cheap
 

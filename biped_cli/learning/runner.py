@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from biped_cli.config.schema import Config, final_goal, goal_at
+from biped_cli.config import Config, final_goal, goal_at
 from biped_cli.envs import JointEnv
 from biped_cli.learning.agent import QAgent
 from biped_cli.learning.lookup import LookupTable, from_learning

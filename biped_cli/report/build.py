@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from biped_cli.atomic import write_text
-from biped_cli.config.schema import Config
+from biped_cli.config import Config
 from biped_cli.errors import BipedError
 from biped_cli.experiments.forgetting import StudyDesign
 from biped_cli.experiments.runfolder import ensure_writable

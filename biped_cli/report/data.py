@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from biped_cli.config.schema import Config
+from biped_cli.config import Config
 from biped_cli.experiments.forgetting import StudyDesign, study_config
 from biped_cli.experiments.runfolder import RUN_JSON, read_run
 from biped_cli.learning.records import EPISODES_CSV, QTABLES_CSV

@@ -45,7 +45,11 @@ def silent_stdout():
 
 with silent_stdout():
     import pybullet
+    import pybullet_data
     from pybullet_utils.bullet_client import BulletClient
+
+__all__ = ["connect", "pybullet", "pybullet_data", "silent_stdout"]
+
 
 def connect() -> BulletClient:
     """A new headless (DIRECT) PyBullet client, never the global one; connect chatter silenced."""
