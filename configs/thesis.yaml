@@ -38,7 +38,12 @@ physics:
   position_gain: 0.2  # PyBullet position-control gain (Kp of the motor constraint). [our choice]
   velocity_gain: 1.0  # PyBullet position-control velocity gain (Kd of the motor constraint). [our choice]
   max_joint_speed_rad_s: 1.0  # Speed limit of a commanded joint move (rad/s). [our choice (URDF allows 6)]
-  effort_limits_n_m: [60.0, 150.0, 150.0, 150.0, 100.0]  # Motor torque limits (N m) for hip yaw, hip roll, hip pitch, knee, ankle (both legs); never above the URDF's effort limits. [our choice, equal to urdf/biped.urdf]
+  effort_limits_n_m:  # Motor torque limits (N m) per joint of each leg; never above the URDF's effort limits. [our choice, equal to urdf/biped.urdf]
+    hip_yaw: 60.0
+    hip_roll: 150.0
+    hip_pitch: 150.0
+    knee_pitch: 150.0
+    ankle_pitch: 100.0
   settle_velocity_rad_s: 0.05  # A move has settled when every joint and the torso rotate slower than this (rad/s). [our choice]
   max_settle_s: 1.5  # A move stops settling after this much simulated time (s). [our choice]
   settle_check_steps: 6  # Physics steps between settle checks and compensator updates. [our choice]
@@ -46,9 +51,24 @@ physics:
   torso_tilt_limit_deg: 15.0  # Torso tilt from vertical beyond which the robot counts as fallen (deg). [our choice]
   torso_min_height_m: 0.75  # Torso origin height below which the robot counts as fallen (m). [our choice]
   support_leg: auto  # Leg that carries the robot while a joint learns: 'auto' (the other leg), 'left' or 'right'. [thesis 5.4.2 stages 1/3 (one leg lifted at a time)]
-  stand_deg: [0.0, 0.0, 0.0, 0.0, 0.0]  # Two-leg standing pose, both legs: hip yaw, hip roll, hip pitch, knee, ankle (deg). [our choice (upright, Table 3.2 zero pose)]
-  swing_deg: [0.0, 0.0, 35.0, 70.0, 30.0]  # Pose of the lifted (learning) leg's joints that are not learning and not fixed: hip yaw, hip roll, hip pitch, knee, ankle (deg); keeps the foot off the ground over every grid (urdf/README.md). [our choice]
-  support_deg: [0.0, 0.0, 0.0, 0.0, 0.0]  # Starting pose of the support leg (deg); the ZMP compensator then moves its ankle pitch. [our choice]
+  stand_deg:  # Two-leg standing pose of both legs (deg). [our choice (upright, Table 3.2 zero pose)]
+    hip_yaw: 0.0
+    hip_roll: 0.0
+    hip_pitch: 0.0
+    knee_pitch: 0.0
+    ankle_pitch: 0.0
+  swing_deg:  # Pose of the lifted (learning) leg's joints that are not learning and not fixed (deg); keeps the foot off the ground over every grid (urdf/README.md). [our choice]
+    hip_yaw: 0.0
+    hip_roll: 0.0
+    hip_pitch: 35.0
+    knee_pitch: 70.0
+    ankle_pitch: 30.0
+  support_deg:  # Starting pose of the support leg (deg); the ZMP compensator then moves its ankle pitch. [our choice]
+    hip_yaw: 0.0
+    hip_roll: 0.0
+    hip_pitch: 0.0
+    knee_pitch: 0.0
+    ankle_pitch: 0.0
   zmp_gain_sagittal_rad_per_m: 0.1  # ZMP compensator: change of the support ankle pitch per metre of forward CoM error, at every compensator update (rad/m); it moves the pelvis fore and aft over the sole. [thesis Table 5.1 (ZMP compensator: the pelvis moves to hold the ZMP); gain our choice]
   ankle_damping_s: 0.05  # Damping controller: support ankle target change per torso pitch rate (rad per rad/s = s). [thesis Table 5.1 / eq. 5.15 (u_c = u - k_d theta_dot); k_d our choice]
   sagittal_guide: true  # While a joint learns, a planarizing guide holds the torso's roll, yaw and sideways position, and stability is judged in the sagittal plane. Without it the one-leg stance falls sideways: the legs have no ankle roll (urdf/README.md). [our choice (thesis 5.1: no ankle roll joint)]

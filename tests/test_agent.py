@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from biped_cli.config import AgentConfig
-from biped_cli.learning.agent import QAgent
+from biped_cli.learning.agent import make_agent
 
 
 def agent(**kw):
-    return QAgent(21, 2, AgentConfig(**kw), np.random.default_rng(0))
+    return make_agent(21, 2, AgentConfig(**kw), np.random.default_rng(0))
 
 
 def test_one_q_update_by_hand():
@@ -88,3 +88,13 @@ def test_exhausted_below_epsilon_min():
     assert not a.exhausted
     a.decay()
     assert a.exhausted
+
+
+def test_every_configured_variant_has_one_agent_class():
+    from biped_cli.config import AGENT_VARIANTS
+    from biped_cli.learning.agent import AGENTS, make_agent
+
+    assert tuple(AGENTS) == AGENT_VARIANTS
+    for name, cls in AGENTS.items():
+        agent = make_agent(21, 2, AgentConfig(variant=name), np.random.default_rng(0))
+        assert type(agent) is cls

@@ -9,9 +9,9 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import biped_cli.config as config_mod
-from biped_cli.envs.base import PHYSICS_COLUMNS
 from biped_cli.envs.physics import PyBulletJointEnv
 from biped_cli.errors import ConfigError, ModelError
+from biped_cli.learning.columns import PHYSICS_COLUMNS
 
 CONFIG = config_mod.resolve(None)
 JOINTS = ("hip", "knee", "ankle")
@@ -45,8 +45,8 @@ def test_each_joint_sweeps_its_whole_grid_without_falling(joint, fixed, leg):
             s, _, done, _, info = env.step(1)
             assert info["stable"], f"fell going to index {target}: {info}"
             assert s == target
-            assert abs(info["measured_deg"] - env.grid_deg[target]) < 1.0
-            assert info["margin_m"] >= CONFIG.physics.zmp_margin_m
+            assert abs(info["measure"]["measured_deg"] - env.grid_deg[target]) < 1.0
+            assert info["measure"]["margin_m"] >= CONFIG.physics.zmp_margin_m
         assert done
     finally:
         env.close()
@@ -81,9 +81,9 @@ def test_reached_state_is_the_grid_index_nearest_the_measured_angle():
     try:
         env.reset(seed=0)
         _, _, _, _, info = env.step(1)
-        nearest = int(np.argmin(np.abs(env.grid_deg - info["measured_deg"])))
+        nearest = int(np.argmin(np.abs(env.grid_deg - info["measure"]["measured_deg"])))
         assert env.state == nearest
-        assert all(k in info for k in PHYSICS_COLUMNS)
+        assert all(k in info["measure"] for k in PHYSICS_COLUMNS)
         move = env._drive(env.state, env.state + 1)
         assert tuple(move.extras) == PHYSICS_COLUMNS  # the Intermediate-workbook order
     finally:
@@ -113,7 +113,7 @@ def test_an_unstable_move_is_reported_and_undone():
         s, _, done, _, info = env.step(1)
         assert (s, done, info["stable"]) == (1, False, False)
         # the fall is recorded where it was detected, on the way from index 1 to 2
-        assert env.grid_deg[1] - 0.5 < info["measured_deg"] < env.grid_deg[2] + 0.5
+        assert env.grid_deg[1] - 0.5 < info["measure"]["measured_deg"] < env.grid_deg[2] + 0.5
         assert env.sim.joint_angles_deg() == before  # restored to the last stable state
     finally:
         env.close()

@@ -5,6 +5,7 @@ import json
 import pytest
 from conftest import ROOT
 
+from biped_cli.config import resolve
 from biped_cli.experiments import regression
 
 BASELINE = ROOT / "tests" / "baseline.json"
@@ -23,7 +24,8 @@ def baseline():
 def test_baseline_states_its_tolerances(baseline):
     metrics = {m for cell in baseline["cells"].values() for m in cell}
     assert metrics <= set(baseline["tolerances"])
-    assert len(baseline["cells"]) == len(regression.JOINTS) * len(regression.STRIDES)
+    joints = resolve(None).joints
+    assert len(baseline["cells"]) == len(joints) * len(regression.STRIDES)
 
 
 def test_sweep_matches_the_baseline(summary, baseline):

@@ -92,7 +92,8 @@ def test_named_queries_are_consistent():
         assert list(angles) == list(JOINT_NAMES)
         assert sim.joint_angle_deg("left_knee_pitch") == angles["left_knee_pitch"]
         assert abs(sim.joint_velocity("left_knee_pitch")) < 0.1
-        assert abs(sim.joint_torque("right_ankle_pitch")) <= PHYSICS.effort_limits_n_m[4] + 1e-6
+        cap = PHYSICS.effort_limits_n_m.ankle_pitch
+        assert abs(sim.joint_torque("right_ankle_pitch")) <= cap + 1e-6
         assert sim.torso_height() == pytest.approx(0.96, abs=0.01)
         assert {c.link for c in sim.foot_contacts()} == {"left_foot", "right_foot"}
         assert sum(c.normal_force_n for c in sim.foot_contacts()) == pytest.approx(
@@ -158,10 +159,9 @@ def test_shipped_urdf_equals_the_repository_urdf():
 
 
 def test_invalid_physics_values_are_refused():
-    problems = replace(PHYSICS, time_step_s=0.0, support_leg="both", stand_deg=(1.0,)).validate()
+    problems = replace(PHYSICS, time_step_s=0.0, support_leg="both").validate()
     assert any("time_step_s must be > 0" in p for p in problems)
     assert any("support_leg" in p for p in problems)
-    assert any("stand_deg needs 5 values" in p for p in problems)
     assert PHYSICS.validate() == []
     with pytest.raises(ConfigError, match="time_step_s"):
         Simulator(replace(PHYSICS, time_step_s=-1.0))

@@ -71,7 +71,7 @@ def test_stands_ten_seconds_on_a_free_base():
     """Both feet down, every joint held at the standing pose: no tilt, no drift."""
     physics = PhysicsConfig()
     with Simulator(physics) as sim:
-        stand = dict(zip(JOINT_NAMES, physics.stand_deg * 2))
+        stand = {**physics.stand_deg.by_joint("left"), **physics.stand_deg.by_joint("right")}
         sim.place(stand, "left_foot", (0.0, 0.05))
         start, _ = sim.torso_pose()
         worst_tilt = 0.0

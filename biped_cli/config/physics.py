@@ -2,11 +2,26 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 
 def _f(default, help_text: str, source: str):
     return field(default=default, metadata={"help": help_text, "source": source})
+
+
+@dataclass(frozen=True)
+class LegValues:
+    """One value per joint of a leg, by name (both legs use the same values)."""
+
+    hip_yaw: float = 0.0
+    hip_roll: float = 0.0
+    hip_pitch: float = 0.0
+    knee_pitch: float = 0.0
+    ankle_pitch: float = 0.0
+
+    def by_joint(self, side: str) -> dict[str, float]:
+        """The values keyed by the URDF joint names of one leg (``left_hip_yaw`` ...)."""
+        return {f"{side}_{f.name}": getattr(self, f.name) for f in fields(self)}
 
 
 @dataclass(frozen=True)
@@ -50,10 +65,9 @@ class PhysicsConfig:
     max_joint_speed_rad_s: float = _f(
         1.0, "Speed limit of a commanded joint move (rad/s).", "our choice (URDF allows 6)"
     )
-    effort_limits_n_m: tuple[float, ...] = _f(
-        (60.0, 150.0, 150.0, 150.0, 100.0),
-        "Motor torque limits (N m) for hip yaw, hip roll, hip pitch, knee, ankle (both legs); "
-        "never above the URDF's effort limits.",
+    effort_limits_n_m: LegValues = _f(
+        LegValues(60.0, 150.0, 150.0, 150.0, 100.0),
+        "Motor torque limits (N m) per joint of each leg; never above the URDF's effort limits.",
         "our choice, equal to urdf/biped.urdf",
     )
     settle_velocity_rad_s: float = _f(
@@ -86,20 +100,19 @@ class PhysicsConfig:
         "'right'.",
         "thesis 5.4.2 stages 1/3 (one leg lifted at a time)",
     )
-    stand_deg: tuple[float, ...] = _f(
-        (0.0, 0.0, 0.0, 0.0, 0.0),
-        "Two-leg standing pose, both legs: hip yaw, hip roll, hip pitch, knee, ankle (deg).",
+    stand_deg: LegValues = _f(
+        LegValues(),
+        "Two-leg standing pose of both legs (deg).",
         "our choice (upright, Table 3.2 zero pose)",
     )
-    swing_deg: tuple[float, ...] = _f(
-        (0.0, 0.0, 35.0, 70.0, 30.0),
-        "Pose of the lifted (learning) leg's joints that are not learning and not fixed: "
-        "hip yaw, hip roll, hip pitch, knee, ankle (deg); keeps the foot off the ground over "
-        "every grid (urdf/README.md).",
+    swing_deg: LegValues = _f(
+        LegValues(0.0, 0.0, 35.0, 70.0, 30.0),
+        "Pose of the lifted (learning) leg's joints that are not learning and not fixed (deg); "
+        "keeps the foot off the ground over every grid (urdf/README.md).",
         "our choice",
     )
-    support_deg: tuple[float, ...] = _f(
-        (0.0, 0.0, 0.0, 0.0, 0.0),
+    support_deg: LegValues = _f(
+        LegValues(),
         "Starting pose of the support leg (deg); the ZMP compensator then moves its ankle "
         "pitch.",
         "our choice",
@@ -157,14 +170,7 @@ class PhysicsConfig:
             )
         if self.urdf is not None and not self.urdf:
             problems.append("physics.urdf must name a URDF file, or be null for the shipped one")
-        for name in ("effort_limits_n_m", "stand_deg", "swing_deg", "support_deg"):
-            value = getattr(self, name)
-            if len(value) != 5:
-                problems.append(
-                    f"physics.{name} needs 5 values (hip yaw, hip roll, hip pitch, knee, ankle), "
-                    f"got {len(value)}"
-                )
-        if any(e <= 0 for e in self.effort_limits_n_m):
+        if any(e <= 0 for e in self.effort_limits_n_m.by_joint("left").values()):
             problems.append("physics.effort_limits_n_m must all be > 0")
         return problems
 

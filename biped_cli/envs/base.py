@@ -16,22 +16,11 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-#: Extra Intermediate-workbook columns a physics backend reports, in order (issue 3).
-PHYSICS_COLUMNS = (
-    "commanded_deg",
-    "measured_deg",
-    "zmp_x_m",
-    "zmp_y_m",
-    "margin_m",
-    "stable",
-    "torque_nm",
-    "sim_time_s",
-)
-
 
 @dataclass(frozen=True)
 class Move:
-    """Where a drive toward a target grid index ended."""
+    """Where a drive toward a target grid index ended, and what a physics backend measured
+    on the way (``extras``: named values, reported in ``info["measure"]``)."""
 
     reached: int
     stable: bool = True
@@ -43,7 +32,8 @@ class JointEnv(gym.Env):
 
     Observation: the 0-based grid index. Action: an index into ``actions`` (the thesis's
     action values {0, 1} are index steps). ``info`` carries ``forced`` (the stay rule pushed the
-    joint on), ``stable`` and any backend extras.
+    joint on), ``stable`` and, from a physics backend, ``measure`` (commanded and measured
+    angle, ZMP, support margin, torque, simulated time: ``learning.columns.PHYSICS_COLUMNS``).
     """
 
     metadata = {"render_modes": []}
@@ -133,5 +123,5 @@ class JointEnv(gym.Env):
         self._state = reached
         info = {"forced": forced, "stable": move.stable}
         if move.extras:
-            info.update(move.extras)
+            info["measure"] = move.extras
         return reached, self._rewards[s], reached == self.goal, False, info

@@ -19,7 +19,7 @@ from biped_cli.config.physics import PhysicsConfig
 from biped_cli.envs.base import JointEnv, Move
 from biped_cli.envs.grid import grid_deg
 from biped_cli.errors import ConfigError, ModelError
-from biped_cli.sim.simulator import Simulator, leg_joint_names
+from biped_cli.sim.simulator import Simulator
 from biped_cli.sim.stability import is_stable, sagittal_margin
 
 #: Most snapshots remembered per environment (start states and transitions; one is about
@@ -74,10 +74,6 @@ class Balance:
         self.sim.place(pose, f"{self.support}_foot", foot_xy)
 
 
-def _pose(values: tuple[float, ...], side: str) -> dict[str, float]:
-    return dict(zip(leg_joint_names(side), values))
-
-
 class PyBulletJointEnv(JointEnv):
     """One learning joint of the PyBullet biped, balanced on the other leg."""
 
@@ -128,7 +124,7 @@ class PyBulletJointEnv(JointEnv):
             full = config.urdf_joint(name, leg) if name in config.joints else name
             sim.joint_index(full)
             fixed[full] = float(deg)
-        pose = {**_pose(ph.support_deg, support), **_pose(ph.swing_deg, swing), **fixed}
+        pose = {**ph.support_deg.by_joint(support), **ph.swing_deg.by_joint(swing), **fixed}
         pose[self.joint_name] = float(self.grid_deg[0])
         self.support = support
         self.balance = Balance(sim, support, ph)

@@ -18,7 +18,7 @@ import numpy as np
 
 from biped_cli.atomic import write_text
 from biped_cli.config import resolve
-from biped_cli.experiments.sweep import JOINTS, SweepOptions, execute_plan, plan
+from biped_cli.experiments.sweep import SweepOptions, execute_plan, plan
 from biped_cli.report.data import ResultSet, load
 
 SEEDS = 3
@@ -49,7 +49,7 @@ def run_sweep(results: Path) -> ResultSet:
 def summarize(rs: ResultSet) -> dict[str, dict[str, float]]:
     """``{"hip/25": {metric: value}}`` for every joint and stride count of the sweep."""
     out = {}
-    for joint in JOINTS:
+    for joint in rs.config.joints:
         for n in STRIDES:
             learn = rs.matrix(joint, "learning", n, "iterations")
             execute = rs.matrix(joint, "execution", n, "iterations")

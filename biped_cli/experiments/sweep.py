@@ -27,7 +27,6 @@ from biped_cli.experiments.runfolder import read_run, run_name
 
 log = logging.getLogger(__name__)
 
-JOINTS = ("hip", "knee", "ankle")
 STRIDES = (25, 50, 75, 100, 150, 200)
 WORKBOOK_CHOICES = ("all", "first", "none")
 ENGINES = ("loky", "ray")
@@ -75,7 +74,7 @@ class SweepOptions:
     jobs: int | None = None
     engine: str = "loky"
     workbooks: str = "first"
-    joints: tuple[str, ...] = JOINTS
+    joints: tuple[str, ...] | None = None  # default: every joint of the config
     strides: tuple[int, ...] = STRIDES
     command: str = ""
 
@@ -110,7 +109,7 @@ def thesis_tasks(config: Config, opts: SweepOptions) -> list[Task]:
         cfg = _with_seed(config, seed)
         where = seed_dir(opts.results, seed)
         books = opts.workbooks == "all" or (opts.workbooks == "first" and i == 0)
-        for joint in opts.joints:
+        for joint in opts.joints or tuple(config.joints):
             store = where / f"lookup-{joint}.sqlite"
             specs = [
                 RunSpec(cfg, joint, phase, n, where, store, books)

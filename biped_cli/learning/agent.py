@@ -39,7 +39,8 @@ class UniformStream:
 
 
 class QAgent:
-    """A Q table (states x actions) that persists across the episodes of a run."""
+    """The thesis's agent: a Q table (states x actions) that persists across the episodes of a
+    run, epsilon reset every episode and decayed every counted step, ties to the first action."""
 
     def __init__(self, n_states: int, n_actions: int, cfg: AgentConfig, rng: np.random.Generator):
         self.cfg = cfg
@@ -51,15 +52,11 @@ class QAgent:
 
     # -- episode boundaries ---------------------------------------------------------------
     def begin_episode(self) -> None:
-        """Reset epsilon (thesis, value-decay); standard Q-learning keeps its constant epsilon."""
-        if self.cfg.variant != "standard":
-            self.epsilon = self.cfg.epsilon
+        """Reset epsilon to its start value (the thesis's "forgetting mechanism")."""
+        self.epsilon = self.cfg.epsilon
 
     def end_episode(self) -> None:
-        """Value-decay forgetting: let every learned value fade toward zero."""
-        if self.cfg.variant == "value-decay":
-            k = self.cfg.value_decay
-            self.q = [[k * v for v in row] for row in self.q]
+        """Nothing fades between episodes in the thesis's agent."""
 
     # -- one step -------------------------------------------------------------------------
     def draw(self) -> float:
@@ -73,15 +70,9 @@ class QAgent:
         return min(int(self._u.next() * self.n_actions), self.n_actions - 1), True
 
     def greedy(self, state: int) -> int:
-        """The best action of ``state``; ties go to the first (thesis) or at random (standard)."""
+        """The best action of ``state``; ties go to the first (MATLAB ``max``)."""
         row = self.q[state]
-        best = max(row)
-        if self.cfg.variant == "standard":
-            ties = [a for a, v in enumerate(row) if v == best]
-            if len(ties) > 1:
-                return ties[min(int(self._u.next() * len(ties)), len(ties) - 1)]
-            return ties[0]
-        return row.index(best)
+        return row.index(max(row))
 
     def update(self, state: int, action: int, reward: float, next_state: int) -> None:
         """Q(s,a) += alpha * (reward + gamma * max Q(s',:) - Q(s,a))."""
@@ -91,9 +82,8 @@ class QAgent:
         )
 
     def decay(self) -> None:
-        """epsilon <- epsilon * decay after a counted step (constant for standard)."""
-        if self.cfg.variant != "standard":
-            self.epsilon *= self.cfg.epsilon_decay
+        """epsilon <- epsilon * decay after a counted step."""
+        self.epsilon *= self.cfg.epsilon_decay
 
     @property
     def exhausted(self) -> bool:
@@ -107,3 +97,48 @@ class QAgent:
     def load(self, q: np.ndarray) -> None:
         """Replace the Q table (execution phase reads it from the lookup store)."""
         self.q = [list(map(float, row)) for row in np.asarray(q)]
+
+
+class StandardAgent(QAgent):
+    """Textbook Q-learning (a labelled departure): epsilon set once per run and kept constant,
+    ties broken at random."""
+
+    def begin_episode(self) -> None:
+        """Epsilon stays what it is."""
+
+    def decay(self) -> None:
+        """Epsilon is constant."""
+
+    def greedy(self, state: int) -> int:
+        """The best action of ``state``, a random one among ties."""
+        row = self.q[state]
+        best = max(row)
+        ties = [a for a, v in enumerate(row) if v == best]
+        if len(ties) > 1:
+            return ties[min(int(self._u.next() * len(ties)), len(ties) - 1)]
+        return ties[0]
+
+
+class ValueDecayAgent(QAgent):
+    """Forgetting as Yen & Hickey (2004) describe it (a labelled departure): between episodes
+    every learned value fades toward zero, ``Q <- value_decay * Q``; exploration as the thesis."""
+
+    def end_episode(self) -> None:
+        """Let every learned value fade toward zero."""
+        k = self.cfg.value_decay
+        self.q = [[k * v for v in row] for row in self.q]
+
+
+#: The agent variants by their ``agent.variant`` name; a new variant is a class added here
+#: (and its name to ``config.schema.AGENT_VARIANTS``, which a test keeps equal).
+AGENTS: dict[str, type[QAgent]] = {
+    "thesis": QAgent,
+    "standard": StandardAgent,
+    "value-decay": ValueDecayAgent,
+}
+
+
+def make_agent(n_states: int, n_actions: int, cfg: AgentConfig,
+               rng: np.random.Generator) -> QAgent:
+    """The agent of ``cfg.variant``."""
+    return AGENTS[cfg.variant](n_states, n_actions, cfg, rng)

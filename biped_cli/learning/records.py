@@ -13,15 +13,16 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from biped_cli.envs.base import PHYSICS_COLUMNS
+from biped_cli.learning.columns import (
+    EPISODES_CSV,
+    PHYSICS_COLUMNS,
+    QTABLES_CSV,
+    STEP_COLUMNS,
+    STEPS_CSV,
+    TIMING_COLUMNS,
+)
 
-STEP_COLUMNS = (
-    "episode", "random", "action_index", "explored", "forced", "state", "next_state", "reward",
-    "counted", "epsilon", "dt_s", "goal",
-)  # fmt: skip
-TIMING_COLUMNS = ("dt_s", "time_s", "total_time_s")
-STEPS_CSV, EPISODES_CSV, QTABLES_CSV = "steps.csv", "episodes.csv", "q_tables.csv"
-
+__all__ = ["EPISODES_CSV", "QTABLES_CSV", "STEPS_CSV", "TIMING_COLUMNS", "RunRecords", "StepLog"]
 
 @dataclass
 class StepLog:
@@ -36,11 +37,12 @@ class StepLog:
     def add(
         self, head: tuple, counted: bool, epsilon: float, dt_s: float, goal: int, info: dict
     ) -> None:
-        """Append one transition (``head`` = episode .. reward, as in STEP_COLUMNS); keep the
-        backend's extra columns when it reports any."""
+        """Append one transition (``head`` = episode .. reward, as in STEP_COLUMNS); keep what
+        a physics backend measured (``info["measure"]``) when it reports it."""
         self.rows.append((*head, counted, epsilon, dt_s, goal))
-        if len(info) > 2:  # more than the base env's "forced" and "stable"
-            self.extras[len(self.rows) - 1] = info
+        measure = info.get("measure")
+        if measure:
+            self.extras[len(self.rows) - 1] = measure
 
     def to_records(self) -> RunRecords:
         """Tables of steps, episodes and per-episode Q snapshots."""
@@ -105,12 +107,28 @@ class RunRecords:
     @classmethod
     def load(cls, folder: Path) -> RunRecords:
         """Read the records a run folder holds."""
-        steps = pd.read_csv(folder / STEPS_CSV)
-        episodes = pd.read_csv(folder / EPISODES_CSV)
-        qdf = pd.read_csv(folder / QTABLES_CSV)
+        q, grid = cls.read_q(folder)
+        return cls(steps=cls.read_steps(folder), episodes=cls.read_episodes(folder), q=q,
+                   grid_deg=grid)
+
+    # One reader per file, so the report can read only what it needs of thousands of runs.
+    @staticmethod
+    def read_episodes(folder: Path) -> pd.DataFrame:
+        """A run folder's episode summaries."""
+        return pd.read_csv(Path(folder) / EPISODES_CSV)
+
+    @staticmethod
+    def read_steps(folder: Path, columns: tuple[str, ...] | None = None) -> pd.DataFrame:
+        """A run folder's transitions, optionally only ``columns`` (those it has)."""
+        use = None if columns is None else (lambda c: c in columns)
+        return pd.read_csv(Path(folder) / STEPS_CSV, usecols=use)
+
+    @staticmethod
+    def read_q(folder: Path) -> tuple[np.ndarray, np.ndarray]:
+        """A run folder's Q table after each episode, (episodes, states, actions), and grid."""
+        qdf = pd.read_csv(Path(folder) / QTABLES_CSV)
         qcols = [c for c in qdf.columns if c.startswith("q_a")]
         n_ep = int(qdf["episode"].max()) if len(qdf) else 0
         n_s = int(qdf["state"].max()) + 1 if len(qdf) else 0
         q = qdf[qcols].to_numpy().reshape(n_ep, n_s, len(qcols))
-        grid = qdf["state_deg"].to_numpy()[:n_s]
-        return cls(steps=steps, episodes=episodes, q=q, grid_deg=grid)
+        return q, qdf["state_deg"].to_numpy()[:n_s]

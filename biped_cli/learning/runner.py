@@ -15,7 +15,7 @@ import numpy as np
 
 from biped_cli.config import Config, final_goal, goal_at
 from biped_cli.envs import JointEnv
-from biped_cli.learning.agent import QAgent
+from biped_cli.learning.agent import QAgent, make_agent
 from biped_cli.learning.lookup import LookupTable, from_learning
 from biped_cli.learning.records import RunRecords, StepLog
 
@@ -51,7 +51,7 @@ class LearnResult:
 
 
 def _agent(env: JointEnv, config: Config, rng: np.random.Generator) -> QAgent:
-    return QAgent(env.n_states, len(env.actions), config.agent, rng)
+    return make_agent(env.n_states, len(env.actions), config.agent, rng)
 
 
 def learn(

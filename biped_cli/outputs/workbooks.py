@@ -17,7 +17,7 @@ import numpy as np
 from openpyxl import Workbook
 
 from biped_cli.atomic import atomic_path
-from biped_cli.envs.base import PHYSICS_COLUMNS
+from biped_cli.learning.columns import PHYSICS_COLUMNS
 from biped_cli.learning.records import RunRecords
 
 INTERMEDIATE_HEADERS = (

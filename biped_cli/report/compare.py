@@ -19,6 +19,7 @@ import yaml
 from biped_cli.assets import asset_path
 from biped_cli.experiments.forgetting import episodes_to_converge
 from biped_cli.report.data import ResultSet, bootstrap_band, spread_band
+from biped_cli.report.fmt import fmt
 
 LEARNING_STRIDES = 200  # learning runs of fewer strides replay the same draws (a prefix)
 
@@ -29,7 +30,7 @@ def thesis_values() -> list[dict]:
     data = yaml.safe_load(text)
     values = list(data["values"])
     t913 = data["table_9_13"]
-    for joint in ("hip", "knee", "ankle"):
+    for joint in (j for j in t913 if j != "source"):  # the joints Table 9.13 lists
         for ep, v in enumerate(t913[joint], start=1):
             values.append(
                 {
@@ -148,15 +149,6 @@ def _theirs(v: dict) -> str:
     if "range" in v:
         return f"{fmt(v['range'][0])}–{fmt(v['range'][1])}"
     return fmt(v["value"])
-
-
-def fmt(x: float | None) -> str:
-    """A number as the report prints it: integers plain, others to 4 significant digits."""
-    if x is None or (isinstance(x, float) and np.isnan(x)):
-        return "–"
-    if float(x).is_integer() and abs(x) < 1e6:
-        return str(int(x))
-    return f"{x:.4g}"
 
 
 def printed_precision(value: float) -> float:

@@ -19,7 +19,7 @@ import pandas as pd
 from biped_cli.config import Config
 from biped_cli.experiments.forgetting import StudyDesign, study_config
 from biped_cli.experiments.runfolder import RUN_JSON, read_run
-from biped_cli.learning.records import EPISODES_CSV, QTABLES_CSV
+from biped_cli.learning.records import RunRecords
 
 BOOTSTRAP = 1000  # resamples of the seeds per band
 
@@ -38,14 +38,11 @@ class RunEntry:
 
     def episodes(self) -> pd.DataFrame:
         """The run's episodes.csv."""
-        return pd.read_csv(self.folder / EPISODES_CSV)
+        return RunRecords.read_episodes(self.folder)
 
     def q_tables(self) -> np.ndarray:
         """Q after each episode, (episodes, states, actions)."""
-        q = pd.read_csv(self.folder / QTABLES_CSV)
-        cols = [c for c in q.columns if c.startswith("q_a")]
-        n_ep, n_s = int(q["episode"].max()), int(q["state"].max()) + 1
-        return q[cols].to_numpy().reshape(n_ep, n_s, len(cols))
+        return RunRecords.read_q(self.folder)[0]
 
 
 def scan(results: Path) -> list[RunEntry]:

@@ -13,9 +13,9 @@ from biped_cli.experiments.forgetting import (
     compare_variants,
     run_measures,
 )
-from biped_cli.report.compare import fmt
 from biped_cli.report.data import ResultSet
 from biped_cli.report.doc import Block, Figure, Heading, Para, Table
+from biped_cli.report.fmt import fmt
 
 
 @dataclass(frozen=True)

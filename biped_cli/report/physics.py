@@ -9,10 +9,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from biped_cli.learning.records import STEPS_CSV
-from biped_cli.report.compare import fmt
+from biped_cli.learning.records import RunRecords
 from biped_cli.report.data import ResultSet, RunEntry
 from biped_cli.report.doc import Block, Heading, Para, Table
+from biped_cli.report.fmt import fmt
 
 HEADER = (
     "Joint",
@@ -30,7 +30,7 @@ HEADER = (
 def _steps(run: RunEntry) -> pd.DataFrame | None:
     cols = ["counted", "stable", "commanded_deg", "measured_deg", "margin_m", "torque_nm"]
     try:
-        steps = pd.read_csv(run.folder / STEPS_CSV, usecols=lambda c: c in cols)
+        steps = RunRecords.read_steps(run.folder, tuple(cols))
     except (OSError, ValueError):
         return None
     return steps if set(cols) <= set(steps.columns) else None

@@ -17,9 +17,10 @@ from openpyxl import Workbook
 from biped_cli.atomic import atomic_path
 from biped_cli.experiments.forgetting import Comparison
 from biped_cli.outputs.workbooks import final_headers
-from biped_cli.report.compare import LEARNING_STRIDES, Row, fmt
+from biped_cli.report.compare import LEARNING_STRIDES, Row
 from biped_cli.report.data import ResultSet, bootstrap_band
 from biped_cli.report.doc import Table
+from biped_cli.report.fmt import fmt
 
 FINAL_TABLES = {  # thesis table number -> (joint, episode)
     "9.7": ("hip", 1),

@@ -19,7 +19,6 @@ from biped_cli.sim import guide, stability
 from biped_cli.sim.client import connect, pybullet, pybullet_data
 from biped_cli.sim.model import (
     JOINT_NAMES,
-    LEG_JOINTS,
     REQUIRED_LINKS,
     SIDES,
     check_urdf,
@@ -107,11 +106,9 @@ class Simulator:
                 f"URDF {urdf} lacks link {missing[0]}; it has: {', '.join(self._link)}"
             )
         self._indices = [self._joint[n] for n in JOINT_NAMES]
-        for i, n in enumerate(LEG_JOINTS):
-            for side in SIDES:
-                name = f"{side}_{n}"
+        for side in SIDES:
+            for name, cap in self.physics.effort_limits_n_m.by_joint(side).items():
                 urdf_cap = self._effort[name]
-                cap = self.physics.effort_limits_n_m[i]
                 self._effort[name] = min(cap, urdf_cap) if urdf_cap > 0 else cap
 
     def _apply_dynamics(self) -> None:
