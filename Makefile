@@ -37,7 +37,7 @@ reproduce: $(STAMP)
 
 ## baseline: regenerate the CI regression baseline (tests/baseline.json) on purpose
 baseline: $(STAMP)
-	$(BIN)/python -m biped_cli.experiments.regression tests/baseline.json
+	$(BIN)/python -m biped_cli.studies.regression tests/baseline.json
 
 clean:
 	rm -rf $(VENV) build *.egg-info

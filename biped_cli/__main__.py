@@ -1,3 +1,3 @@
-from biped_cli.cli.app import main
+from biped_cli.cli.main import main
 
 main()

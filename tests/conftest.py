@@ -22,7 +22,7 @@ def config():
 @pytest.fixture
 def cli(tmp_path, capsys):
     """Run ``biped ARGS`` in-process: returns (exit code, stdout, stderr)."""
-    from biped_cli.cli.app import main
+    from biped_cli.cli.main import main
 
     def run(*args: str):
         code = main([str(a) for a in args])

@@ -6,7 +6,7 @@ import pytest
 from conftest import ROOT
 
 from biped_cli.config import resolve
-from biped_cli.experiments import regression
+from biped_cli.studies import regression
 
 BASELINE = ROOT / "tests" / "baseline.json"
 

@@ -103,6 +103,9 @@ def _build_joints(data: Any, base: dict[str, JointConfig], where: str) -> dict[s
     return joints
 
 
+
+
+# size: one flat check per setting; splitting would only scatter the list
 def validate(cfg: Config) -> Config:
     """Raise ``ConfigError`` naming the first out-of-range value."""
     problems: list[str] = []

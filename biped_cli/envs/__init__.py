@@ -1,4 +1,7 @@
-"""Joint environments: one Gymnasium interface, two backends (grid replica, PyBullet)."""
+"""Joint environments: one Gymnasium interface (``base``), two backends — the thesis's grid
+replica (``grid``) and the PyBullet biped balanced on one leg (``physics``). May import ``sim``,
+``vision``, ``config`` and the foundation modules; never ``learning`` or above.
+"""
 
 from __future__ import annotations
 

@@ -45,21 +45,8 @@ def _offset(progress: Progress | None, done: int):
     return lambda episodes: progress(done + episodes)
 
 
-def run_all(config: Config, req: RunRequest, progress: Progress | None = None) -> RunOutcome:
-    """Every joint of both legs, hierarchically, into one run folder."""
-    for joint in config.joints:  # the per-joint checks, before anything runs
-        check_request(config, req, joint)
-    store = LookupStore(req.store)
-    tables = {}
-    if req.phase == "execution":
-        tables = {
-            (leg, joint): find_table(config, req, joint, leg)
-            for leg in leg_order(config)
-            for joint in config.joints
-        }
-    results = ensure_writable(req.results)
-    started = now()
-    folder = results / run_name(config, "all", req.phase, req.strides)
+def _train(config: Config, req: RunRequest, tables: dict, progress: Progress | None):
+    """Every joint of both legs in order: (records, tables, summaries, timings) by part name."""
     parts, learned, summaries, timings = {}, {}, {}, {}
     done = 0
     for k, leg in enumerate(leg_order(config)):
@@ -67,14 +54,8 @@ def run_all(config: Config, req: RunRequest, progress: Progress | None = None) -
         for joint in config.joints:
             found = tables.get((leg, joint))
             records, table, run_s = simulate(
-                config,
-                joint,
-                req.phase,
-                req.strides,
-                None if found is None else found[1],
-                _offset(progress, done),
-                leg=leg,
-                fixed_deg=dict(fixed),
+                config, joint, req.phase, req.strides, None if found is None else found[1],
+                _offset(progress, done), leg=leg, fixed_deg=dict(fixed),
             )
             done += req.strides
             if k and "sim_time_s" in records.steps.columns:
@@ -90,11 +71,30 @@ def run_all(config: Config, req: RunRequest, progress: Progress | None = None) -
                 "table": None if found is None else found[0],
             }
             timings[name] = {"run_s": run_s}
+    return parts, learned, summaries, timings
+
+
+def run_all(config: Config, req: RunRequest, progress: Progress | None = None) -> RunOutcome:
+    """Every joint of both legs, hierarchically, into one run folder."""
+    for joint in config.joints:  # the per-joint checks, before anything runs
+        check_request(config, req, joint)
+    store = LookupStore(req.store)
+    tables = {}
+    if req.phase == "execution":
+        tables = {
+            (leg, joint): find_table(config, req, joint, leg)
+            for leg in leg_order(config)
+            for joint in config.joints
+        }
+    results = ensure_writable(req.results)
+    started = now()
+    folder = results / run_name(config, "all", req.phase, req.strides)
+    parts, learned, summaries, timings = _train(config, req, tables, progress)
     with atomic_dir(folder) as tmp:
         for name, records in parts.items():
             sub = tmp / name
             sub.mkdir()
-            leg, joint = name.split("-", 1)
+            joint = name.split("-", 1)[1]
             timings[name].update(
                 write_outputs(sub, records, config, joint, req.phase, req.strides, req.workbooks)
             )
@@ -109,14 +109,7 @@ def run_all(config: Config, req: RunRequest, progress: Progress | None = None) -
         write_metadata(tmp, config, req.command, info)
         if req.phase == "learning":
             for (leg, joint), table in learned.items():
-                store.save(
-                    store_key(config, joint, leg),
-                    req.strides,
-                    table,
-                    config.run.seed,
-                    f"{folder}/{leg}-{joint}",
-                )
+                store.save(store_key(config, joint, leg), req.strides, table, config.run.seed,
+                           f"{folder}/{leg}-{joint}")
     first = parts[f"{leg_order(config)[0]}-{next(iter(config.joints))}"]
-    return RunOutcome(
-        folder, first, {"run_s": sum(t["run_s"] for t in timings.values())}, info
-    )
+    return RunOutcome(folder, first, {"run_s": sum(t["run_s"] for t in timings.values())}, info)

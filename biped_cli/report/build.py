@@ -95,6 +95,9 @@ def _comparison(rows: list[Row]) -> list[Block]:
     ]
 
 
+
+
+# size: the report's sections in reading order, one call each
 def build_report(
     results: Path, out: Path | None, config: Config, design: StudyDesign | None = None
 ) -> ReportOutcome:

@@ -99,6 +99,9 @@ def _final_sheet(ws, fd: FinalData) -> None:
         ws.append(head + [float(v) for v in fd.q[s]] + [float(best[s])] + tail)
 
 
+
+
+# size: one sheet after the other, in the workbook's order
 def write_workbook(
     path: Path,
     finals: list[FinalData],

@@ -5,6 +5,8 @@ angles, torso pose, contacts, CoM, ZMP and support margin. Environments and the 
 ask; they never call pybullet themselves. The client comes from ``sim.client``.
 """
 
+# size: one class of named queries over one client; its halves share every private index
+
 from __future__ import annotations
 
 import math

@@ -2,7 +2,7 @@
 
 ``tests/baseline.json`` holds, per joint and stride count, the first-episode iterations (median
 over seeds), the mean iterations of the later learning episodes, and the execution range, with
-the tolerance of each metric stated in the file. ``python -m biped_cli.experiments.regression FILE``
+the tolerance of each metric stated in the file. ``python -m biped_cli.studies.regression FILE``
 rewrites the baseline on purpose (``make baseline``).
 """
 

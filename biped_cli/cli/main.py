@@ -1,0 +1,40 @@
+"""``biped``: the entry point. Every known failure is one line on stderr and an exit code."""
+
+from __future__ import annotations
+
+import sys
+
+import typer
+
+from biped_cli.cli import runs, studies  # noqa: F401  (they register their commands)
+from biped_cli.cli.app import app
+from biped_cli.errors import BipedError
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point: every known failure is one line on stderr and a non-zero exit code."""
+    args = list(sys.argv[1:] if argv is None else argv)
+    if argv is not None:
+        sys.argv = ["biped", *args]
+    try:
+        code = app(args=args, prog_name="biped", standalone_mode=False)
+    except typer.TyperException as exc:  # usage errors: bad option, value, or none at all
+        ctx = getattr(exc, "ctx", None)
+        if type(exc).__name__ == "NoArgsIsHelpError" and ctx is not None:
+            print(ctx.get_help(), file=sys.stderr)
+        else:
+            where = ctx.command_path if ctx is not None else "biped"
+            print(f"biped: error: {exc.format_message()} (see `{where} --help`)", file=sys.stderr)
+        code = 2
+    except (typer.Abort, KeyboardInterrupt):
+        code = 130
+    except BipedError as exc:
+        print(f"biped: error: {exc}", file=sys.stderr)
+        code = exc.exit_code
+    except typer.Exit as exc:
+        code = exc.exit_code
+    if code == 130:  # typer turns Ctrl-C into an exit code of 130
+        print("biped: interrupted; no partial outputs were kept", file=sys.stderr)
+    if argv is None:
+        sys.exit(code or 0)
+    return int(code or 0)

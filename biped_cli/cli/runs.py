@@ -1,0 +1,202 @@
+"""The commands of single runs: ``learn``, ``execute``, ``detect``, ``gait``, ``config``."""
+
+from __future__ import annotations
+
+import shlex
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from biped_cli.cli.app import _command_line, _config, app
+from biped_cli.cli.console import out, progress_bar
+from biped_cli.cli.options import (
+    SCENARIO_HELP,
+    Backend,
+    Ball,
+    ConfigFile,
+    Joint,
+    Quiet,
+    Results,
+    Rotation,
+    Seed,
+    Store,
+    Strides,
+    TableStrides,
+    opt,
+)
+from biped_cli.config import dump_yaml, resolve
+
+
+def _learn_hint() -> str:
+    """This command line as the ``biped learn`` that stores the table it needs."""
+    args = sys.argv[1:]
+    if not args or args[0] != "execute":
+        return ""
+    args = ["learn", *args[1:]]
+    if "--table-strides" in args:  # learn the table with the strides execution asks for
+        k = args.index("--table-strides")
+        n = args[k + 1 : k + 2]
+        del args[k : k + 2]
+        for flag in ("--strides", "-n"):
+            if flag in args and n:
+                args[args.index(flag) + 1] = n[0]
+    return shlex.join(["biped", *args])
+
+
+def _run_phase(phase: str, joint: str, strides: int, quiet: bool, config: Path | None,
+               results: Path, store: Path | None, ball=None, rotation: float = 0.0,
+               table_strides: int | None = None, **run) -> None:
+    from biped_cli.experiments.request import RunRequest
+    from biped_cli.experiments.scenario import describe, run_in_scenario
+
+    cfg = _config(config, **run)
+    req = RunRequest(
+        joint=joint,
+        phase=phase,
+        strides=strides,
+        results=results,
+        store=store or results / "lookup.sqlite",
+        command=_command_line(),
+        table_strides=table_strides,
+        learn_hint=_learn_hint(),
+    )
+    total = strides * (2 * len(cfg.joints) if joint == "all" else 1)
+    with progress_bar(total, f"{joint} {phase}", quiet) as progress:
+        seen, outcomes = run_in_scenario(cfg, req, progress, ball, rotation)
+    if not quiet:
+        for line in describe(seen, outcomes):
+            out.print(line)
+
+
+@app.command()
+def learn(
+    joint: Joint,
+    strides: Strides = 200,
+    seed: Seed = None,
+    config: ConfigFile = None,
+    results: Results = Path("results"),
+    store: Store = None,
+    backend: Backend = None,
+    scenario: Annotated[str | None, opt(SCENARIO_HELP, "NAME")] = None,
+    ball: Ball = None,
+    rotation: Rotation = 0.0,
+    quiet: Quiet = False,
+) -> None:
+    """Learning phase: Q-learning from the first grid state, then store the lookup table."""
+    _run_phase(
+        "learning",
+        joint,
+        strides,
+        quiet,
+        config,
+        results,
+        store,
+        ball,
+        rotation,
+        seed=seed,
+        backend=backend,
+        scenario=scenario,
+    )
+
+
+@app.command()
+def execute(
+    joint: Joint,
+    strides: Strides = 200,
+    seed: Seed = None,
+    config: ConfigFile = None,
+    results: Results = Path("results"),
+    store: Store = None,
+    backend: Backend = None,
+    scenario: Annotated[
+        str | None, opt(SCENARIO_HELP + " A new scenario is learned first.", "NAME")
+    ] = None,
+    ball: Ball = None,
+    rotation: Rotation = 0.0,
+    table_strides: TableStrides = None,
+    quiet: Quiet = False,
+) -> None:
+    """Execution phase: follow the stored table from random start states (thesis 9.3.3)."""
+    _run_phase(
+        "execution",
+        joint,
+        strides,
+        quiet,
+        config,
+        results,
+        store,
+        ball,
+        rotation,
+        table_strides,
+        seed=seed,
+        backend=backend,
+        scenario=scenario,
+    )
+
+
+@app.command()
+def detect(
+    ball: Ball = None,
+    rotation: Rotation = 0.0,
+    scene: Annotated[Path | None, opt("Your own scene image instead of a rendered one.",
+                                       "PHOTO")] = None,
+    reference: Annotated[Path | None, opt("Reference image of the ball [default: the "
+                                           "shipped rendered one].", "BALL")] = None,
+    detector: Annotated[str | None, opt("orb, sift, or surf where the installed OpenCV has "
+                                         "it [config vision.detector].", "NAME")] = None,
+    camera_height: Annotated[float | None, opt("Camera height above the ground (m), for "
+                                                "metres from a photo.", "M")] = None,
+    camera_pitch: Annotated[float | None, opt("Camera pitch below the horizon (deg), for "
+                                               "metres from a photo.", "DEG")] = None,
+    config: ConfigFile = None,
+    results: Results = Path("results"),
+    quiet: Quiet = False,
+) -> None:
+    """Find the soccer ball in the torso camera's view (or a photo) by feature matching."""
+    from biped_cli.experiments.scenario import detect_ball
+
+    cfg = resolve(config, {"vision": {"detector": detector}})
+    camera = {
+        k: v for k, v in (("height_m", camera_height), ("pitch_deg", camera_pitch)) if v is not None
+    }
+    summary, folder = detect_ball(cfg.vision, results, ball, rotation, scene, reference, camera)
+    if quiet:
+        return
+    det, loc = summary["detection"], summary["localization"] or {}
+    u, v = det["centre_px"]
+    out.print(
+        f"ball found by {det['detector']}: {det['n_reference_keypoints']} reference / "
+        f"{det['n_scene_keypoints']} scene keypoints, {det['n_matches']} matches, "
+        f"{det['n_inliers']} inliers, {summary['time_ms']:.1f} ms"
+    )
+    out.print(f"centre at pixel ({u:.1f}, {v:.1f})")
+    if loc.get("world_xyz_m"):
+        x, y, _ = loc["world_xyz_m"]
+        out.print(
+            f"world position x={x:.3f} y={y:.3f} m ({loc['method']}), "
+            f"distance {loc['distance_m']:.3f} m; scenario {summary['scenario']}"
+        )
+    out.print(f"wrote {folder}")
+
+
+@app.command()
+def gait(
+    out_file: Annotated[Path, typer.Option("--out", metavar="FILE", help="PNG to write.")] = Path(
+        "results/gait_trajectory.png"
+    ),
+) -> None:
+    """Plot the thesis gait: hip, knee, ankle over one 0.8 s period with their 7 waypoints."""
+    from biped_cli.experiments.runfolder import ensure_writable
+    from biped_cli.locomotion.gait import THESIS_GAIT
+    from biped_cli.outputs.gait_plot import plot_gait
+
+    ensure_writable(out_file.parent)
+    out.print(f"wrote {plot_gait(THESIS_GAIT, out_file)}")
+
+
+@app.command("config")
+def show_config(config: ConfigFile = None) -> None:
+    """Print the resolved configuration as commented YAML (defaults < FILE)."""
+    typer.echo(dump_yaml(_config(config)), nl=False)

@@ -1,0 +1,99 @@
+"""The commands over many runs: ``biped reproduce`` and ``biped report``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from biped_cli.cli.app import _command_line, _config, app
+from biped_cli.cli.console import out, progress_bar
+from biped_cli.cli.options import Backend, ConfigFile, Quiet, ReportOut, Results
+
+
+@app.command()
+def reproduce(
+    seeds: Annotated[
+        int, typer.Option(min=1, metavar="K", help="Seeds of the thesis grid (run.seed, +1, ...).")
+    ] = 1,
+    forgetting_seeds: Annotated[
+        int, typer.Option(min=1, metavar="K", help="Seeds per cell of the forgetting study.")
+    ] = 30,
+    study: Annotated[
+        str,
+        typer.Option(
+            metavar="STUDY",
+            help="all, thesis (the chapter-9 grid) or forgetting (the agent variants).",
+        ),
+    ] = "all",
+    backend: Backend = None,
+    config: ConfigFile = None,
+    results: Results = Path("results"),
+    jobs: Annotated[
+        int | None,
+        typer.Option(
+            min=1, metavar="N", help="Parallel workers (default: all cores).", show_default=False
+        ),
+    ] = None,
+    engine: Annotated[
+        str,
+        typer.Option(
+            metavar="ENGINE",
+            help="loky (this machine) or ray (a Ray cluster; needs the cluster extra).",
+        ),
+    ] = "loky",
+    workbooks: Annotated[
+        str,
+        typer.Option(
+            metavar="WHICH", help="Write the three workbooks for all seeds, the first, or none."
+        ),
+    ] = "first",
+    report: Annotated[bool, typer.Option(help="Write the report when the runs are done.")] = True,
+    report_dir: ReportOut = None,
+    quiet: Quiet = False,
+) -> None:
+    """Run the thesis's grid (3 joints x 6 stride counts x learning, execution) and the report."""
+    from biped_cli.experiments.sweep import SweepOptions
+    from biped_cli.studies.reproduce import reproduce as run_sweep
+
+    cfg = _config(config, backend=backend)
+    opts = SweepOptions(
+        results=results,
+        seeds=seeds,
+        forgetting_seeds=forgetting_seeds,
+        study=study,
+        jobs=jobs,
+        engine=engine,
+        workbooks=workbooks,
+        command=_command_line(),
+    )
+    where = report_dir or results / "report"
+    with progress_bar(None, "runs", quiet) as progress:
+        summary = run_sweep(cfg, opts, progress, where if report else None)
+    if not quiet:
+        out.print(f"{summary.total} runs: {summary.ran} ran, {summary.skipped} already complete")
+        if report:
+            out.print(f"wrote {where}")
+
+
+@app.command("report")
+def report_cmd(
+    results: Results = Path("results"),
+    report_dir: ReportOut = None,
+    config: ConfigFile = None,
+    backend: Backend = None,
+    quiet: Quiet = False,
+) -> None:
+    """Write figures, tables and the comparison with the thesis from saved run folders."""
+    from biped_cli.report.build import build_report
+    from biped_cli.report.data import backend_of_runs
+
+    backend = backend or (None if config else backend_of_runs(results))
+    outcome = build_report(results, report_dir, _config(config, backend=backend))
+    if not quiet:
+        out.print(
+            f"{outcome.runs} runs, {outcome.seeds} seed(s): {outcome.holds} of "
+            f"{outcome.compared} thesis values hold; {outcome.figures} figures"
+        )
+        out.print(f"wrote {outcome.out}")

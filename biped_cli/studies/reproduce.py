@@ -1,0 +1,40 @@
+"""``biped reproduce``: the thesis's sweep (and the forgetting study), then the report."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from biped_cli.config import Config
+from biped_cli.experiments.forgetting import StudyDesign
+from biped_cli.experiments.runfolder import RUN_JSON
+from biped_cli.experiments.sweep import SweepOptions, SweepSummary, Task, execute_plan, plan
+from biped_cli.report.build import REPORT_HTML, build_report
+
+
+def reproduce(
+    config: Config,
+    opts: SweepOptions,
+    progress: Callable[[int, int], None] | None = None,
+    report_out: Path | None = None,
+    design: StudyDesign | None = None,
+) -> SweepSummary:
+    """Plan and run the sweep, then write the report into ``report_out`` (None: no report).
+
+    A rerun that ran nothing keeps a report that is newer than every run of the plan.
+    """
+    tasks = plan(config, opts, design)
+    summary = execute_plan(tasks, opts.jobs, opts.engine, opts.command, progress)
+    if report_out is not None and not (summary.ran == 0 and _report_is_fresh(tasks, report_out)):
+        build_report(opts.results, report_out, config, design)
+    return summary
+
+
+def _report_is_fresh(tasks: Sequence[Task], out: Path) -> bool:
+    """True when the report in ``out`` is newer than every run of the plan (nothing to redo)."""
+    try:
+        written = (Path(out) / REPORT_HTML).stat().st_mtime
+        newest = max((s.folder / RUN_JSON).stat().st_mtime for t in tasks for s in t)
+    except (OSError, ValueError):
+        return False
+    return written > newest
