@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test lint bench configs clean
+.PHONY: run test lint bench configs clean wheel-check
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -41,3 +41,12 @@ baseline: $(STAMP)
 
 clean:
 	rm -rf $(VENV) build *.egg-info
+
+## wheel-check: build the wheel, install it with its dependencies in a fresh venv, run it elsewhere
+wheel-check: $(STAMP)
+	rm -rf build/wheel-check && mkdir -p build/wheel-check/elsewhere
+	$(BIN)/python -m pip wheel --quiet --no-deps -w build/wheel-check .
+	$(PYTHON) -m venv build/wheel-check/venv
+	build/wheel-check/venv/bin/python -m pip install --quiet build/wheel-check/biped-*.whl
+	cd build/wheel-check/elsewhere && ../venv/bin/biped learn --joint hip --strides 3 \
+		--results results && ../venv/bin/biped detect --ball 1.5 0 --results results

@@ -19,6 +19,8 @@ frame rather than only on the whole frame, because a far ball is a few dozen pix
    reference shows one side of the ball and the scene may show another.
 """
 
+# size: the thesis pipeline in one place; its split into candidates and matching is under way
+
 from __future__ import annotations
 
 import time
