@@ -4,6 +4,7 @@ run:
   backend: pybullet  # environment backend: pybullet (URDF biped physics) or grid (the exact replica of the thesis code) [design card; README Physics]
   scenario: default  # lookup-store scenario key (the ball position, thesis 9.3.1) [our choice]
   leg: left  # leg whose joints learn first (thesis 9.3: left, then right) [our choice]
+  max_records: 5000000  # most record rows (steps and Q snapshots) a run may hold; a run that could exceed it is refused before it starts [our choice: about 1 GB of memory (README Bad input)]
 agent:
   variant: thesis  # thesis (faithful), standard (constant epsilon, random ties) or value-decay [digest §4; README Does forgetting help? for the others]
   alpha: 0.99  # learning rate (the code's value; the text also says 0.9, 0.5) [App. D QLearn_episodic_*.m, digest §4]
@@ -21,6 +22,7 @@ task:
   reward_rate: null  # reward = exp(-rate*distance); null reuses agent.alpha [App. D (the code reuses learnRate)]
   goal: null  # 1-based goal state a run starts with (null: the last grid state, as the thesis) [App. D (the last state); other goals are beyond the thesis]
   goal_shift: null  # dynamic scenario: [episode, 1-based goal state] from that episode on (null: off) [beyond the thesis: its motivation for forgetting (7.8)]
+  max_steps: null  # most moves of one learning episode (null: the epsilon floor or the stay rule bounds it) [our choice; the thesis's bound is its epsilon floor (App. D: epsilon < 1e-5)]
   execution_start: [1, 18]  # execution start index range, 1-based inclusive [App. D QLearn_execution_*.m, 9.3.3]
 joints:  # learning grid per joint; urdf_joint is prefixed with the leg [App. D, digest §2]
   hip: {goal_deg: 45.0, start_deg: -45.0, states: 21, urdf_joint: hip_pitch}

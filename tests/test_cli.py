@@ -104,7 +104,7 @@ def test_bad_input_is_one_line(cli, tmp_path, args, needle):
     [
         ("agent: {alpha: 2}\n", "agent.alpha"),
         ("agent: [\n", "not valid YAML"),
-        ("joints: {hip: {states: 1}}\n", "states must be >= 2"),
+        ("joints: {hip: {states: 1}}\n", "states must be in 2..10000"),
         ("speed: 3\n", "unknown key"),
     ],
 )

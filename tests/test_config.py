@@ -69,7 +69,7 @@ def test_fingerprint_tracks_learning_settings_only(tmp_path):
         ("agent: {alpha: 0}\n", "agent.alpha must be in (0, 1]"),
         ("agent: {alpha: 1.5}\n", "agent.alpha must be in (0, 1]"),
         ("agent: {alpha: fast}\n", "agent.alpha must be a number"),
-        ("joints: {hip: {states: 1}}\n", "joints.hip.states must be >= 2"),
+        ("joints: {hip: {states: 1}}\n", "joints.hip.states must be in 2..10000"),
         ("joints: {hip: {states: 2.5}}\n", "joints.hip.states must be a whole number"),
         ("task: {actions: [0]}\n", "forward step"),
         ("task: {execution_start: [0, 18]}\n", "task.execution_start"),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated
 
@@ -62,9 +63,18 @@ SCENARIO_HELP = (
 Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")]
 
 
+def finite(value):
+    """Refuse NaN and infinities in a number option (and in each number of a tuple)."""
+    numbers = value if isinstance(value, tuple) else (value,)
+    if any(v is not None and not math.isfinite(v) for v in numbers):
+        raise typer.BadParameter(f"must be finite numbers, got {value!r}")
+    return value
+
+
 Ball = Annotated[
     tuple[float, float] | None,
     typer.Option(
+        callback=finite,
         metavar="X Y",
         help="Ball position on the ground, world metres "
         "[config vision.ball_default_xy, default 1.5 0].",
@@ -72,7 +82,8 @@ Ball = Annotated[
     ),
 ]
 Rotation = Annotated[
-    float, typer.Option(metavar="DEG", help="In-plane rotation of the ball (deg).")
+    float,
+    typer.Option(callback=finite, metavar="DEG", help="In-plane rotation of the ball (deg)."),
 ]
 TableStrides = Annotated[
     int | None,

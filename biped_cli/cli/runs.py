@@ -24,6 +24,7 @@ from biped_cli.cli.options import (
     Store,
     Strides,
     TableStrides,
+    finite,
     opt,
 )
 from biped_cli.config import dump_yaml, resolve
@@ -146,10 +147,12 @@ def detect(
                                            "shipped rendered one].", "BALL")] = None,
     detector: Annotated[str | None, opt("orb, sift, or surf where the installed OpenCV has "
                                          "it [config vision.detector].", "NAME")] = None,
-    camera_height: Annotated[float | None, opt("Camera height above the ground (m), for "
-                                                "metres from a photo.", "M")] = None,
-    camera_pitch: Annotated[float | None, opt("Camera pitch below the horizon (deg), for "
-                                               "metres from a photo.", "DEG")] = None,
+    camera_height: Annotated[float | None, opt(
+        "Camera height above the ground (m), for metres from a photo.", "M", callback=finite
+    )] = None,
+    camera_pitch: Annotated[float | None, opt(
+        "Camera pitch below the horizon (deg), for metres from a photo.", "DEG", callback=finite
+    )] = None,
     config: ConfigFile = None,
     results: Results = Path("results"),
     quiet: Quiet = False,

@@ -7,6 +7,7 @@ and out-of-range values are one-line ``ConfigError``s, raised before any work st
 from __future__ import annotations
 
 import dataclasses
+import math
 import types
 import typing
 from pathlib import Path
@@ -14,6 +15,8 @@ from typing import Any
 
 import yaml
 
+from biped_cli.config.limits import MAX_STATES, episode_step_cap
+from biped_cli.config.names import MAX_SEED, name_problems
 from biped_cli.config.schema import (
     AGENT_VARIANTS,
     BACKENDS,
@@ -49,10 +52,14 @@ def _coerce(value: Any, tp: Any, where: str) -> Any:
     if tp is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ConfigError(f"{where} must be a whole number, got {value!r}")
+        if abs(value) > 2**63 - 1:
+            raise ConfigError(f"{where} is out of range, got {value}")
         return value
     if tp is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ConfigError(f"{where} must be a number, got {value!r}")
+        if not math.isfinite(value):
+            raise ConfigError(f"{where} must be a finite number, got {value!r}")
         return float(value)
     if tp is str:
         if not isinstance(value, str):
@@ -135,10 +142,13 @@ def validate(cfg: Config) -> Config:
         problems.append(f"run.backend must be one of {', '.join(BACKENDS)}, got {r.backend!r}")
     if r.leg not in LEGS:
         problems.append(f"run.leg must be left or right, got {r.leg!r}")
-    if r.seed < 0:
-        problems.append(f"run.seed must be >= 0, got {r.seed}")
-    if not r.scenario or "/" in r.scenario:
-        problems.append(f"run.scenario must be a non-empty name without '/', got {r.scenario!r}")
+    if not 0 <= r.seed <= MAX_SEED:
+        problems.append(f"run.seed must be in 0..{MAX_SEED}, got {r.seed}")
+    if r.max_records < 1:
+        problems.append(f"run.max_records must be >= 1, got {r.max_records}")
+    if t.max_steps is not None and t.max_steps < 1:
+        problems.append(f"task.max_steps must be >= 1 or null, got {t.max_steps}")
+    problems += name_problems("run.scenario", r.scenario)
     if not t.actions or len(set(t.actions)) != len(t.actions) or min(t.actions) < 0:
         problems.append(f"task.actions must be distinct non-negative steps, got {list(t.actions)}")
     elif max(t.actions) == 0:
@@ -157,8 +167,9 @@ def validate(cfg: Config) -> Config:
     if not cfg.joints:
         problems.append("joints must name at least one joint")
     for name, j in cfg.joints.items():
-        if j.states < 2:
-            problems.append(f"joints.{name}.states must be >= 2, got {j.states}")
+        problems += name_problems(f"joint name {name!r}", name)
+        if not 2 <= j.states <= MAX_STATES:
+            problems.append(f"joints.{name}.states must be in 2..{MAX_STATES}, got {j.states}")
         if j.start_deg == j.goal_deg:
             problems.append(f"joints.{name}: start_deg and goal_deg must differ")
         if t.goal is not None and not 2 <= t.goal <= j.states:
@@ -174,7 +185,39 @@ def validate(cfg: Config) -> Config:
     problems += cfg.physics.validate() + cfg.vision.validate()
     if problems:
         raise ConfigError(problems[0])
+    for j in cfg.joints.values():
+        episode_step_cap(cfg, j.states)  # something must end every episode
     return cfg
+
+
+MAX_CONFIG_BYTES, MAX_YAML_DEPTH = 1_000_000, 20
+
+
+class _YamlRefused(yaml.MarkedYAMLError):
+    """A YAML construct a config may not use (a duplicate key, deep nesting)."""
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """YAML's safe loader that refuses duplicate keys and nesting deeper than a config needs."""
+
+    def compose_node(self, parent, index):
+        self._depth = getattr(self, "_depth", 0) + 1
+        try:
+            if self._depth > MAX_YAML_DEPTH:
+                mark = self.peek_event().start_mark
+                raise _YamlRefused(None, None, f"nested over {MAX_YAML_DEPTH} levels", mark)
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            if key in seen:
+                raise _YamlRefused(None, None, f"duplicate key {key!r}", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep)
 
 
 def read_yaml(path: Path) -> dict:
@@ -182,12 +225,15 @@ def read_yaml(path: Path) -> dict:
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"config file {path} does not exist (see configs/ for examples)")
+    if path.stat().st_size > MAX_CONFIG_BYTES:
+        raise ConfigError(f"config file {path} is over {MAX_CONFIG_BYTES // 1000} kB")
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        data = yaml.load(path.read_text(encoding="utf-8"), Loader=_StrictLoader)  # noqa: S506
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         line = getattr(getattr(exc, "problem_mark", None), "line", None)
         at = f" near line {line + 1}" if line is not None else ""
-        raise ConfigError(f"config file {path} is not valid YAML{at}") from None
+        why = f": {exc.problem}" if isinstance(exc, _YamlRefused) else ""
+        raise ConfigError(f"config file {path} is not valid YAML{at}{why}") from None
     if data is None:
         return {}
     if not isinstance(data, dict):

@@ -35,6 +35,12 @@ class RunConfig:
                       "(the exact replica of the thesis code)", "design card; README Physics")
     scenario: str = _f("default", "lookup-store scenario key (the ball position, thesis 9.3.1)")
     leg: str = _f("left", "leg whose joints learn first (thesis 9.3: left, then right)")
+    max_records: int = _f(
+        5_000_000,
+        "most record rows (steps and Q snapshots) a run may hold; a run that could exceed it is "
+        "refused before it starts",
+        "our choice: about 1 GB of memory (README Bad input)",
+    )
 
 
 @dataclass(frozen=True)
@@ -89,6 +95,11 @@ class TaskConfig:
         None,
         "dynamic scenario: [episode, 1-based goal state] from that episode on (null: off)",
         "beyond the thesis: its motivation for forgetting (7.8)",
+    )
+    max_steps: int | None = _f(
+        None,
+        "most moves of one learning episode (null: the epsilon floor or the stay rule bounds it)",
+        "our choice; the thesis's bound is its epsilon floor (App. D: epsilon < 1e-5)",
     )
     execution_start: tuple[int, int] = _f(
         (1, 18),

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from biped_cli.config import Config
+from biped_cli.config.limits import check_run_size
 from biped_cli.errors import BipedError
 from biped_cli.experiments.runfolder import now
 from biped_cli.learning.records import RunRecords
@@ -54,6 +55,7 @@ def check_request(config: Config, req: RunRequest, joint: str | None = None) -> 
         raise BipedError(f"unknown phase {req.phase!r}; choose learning or execution")
     if req.strides < 1:
         raise BipedError(f"strides must be a positive whole number, got {req.strides}")
+    check_run_size(config, joint, req.strides, req.workbooks)
 
 
 def run_info(config: Config, req: RunRequest, started: str, **specific) -> dict:

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from biped_cli.config import Config, final_goal, goal_at
+from biped_cli.config.limits import episode_step_cap
 from biped_cli.envs import JointEnv
 from biped_cli.learning.agent import QAgent, make_agent
 from biped_cli.learning.lookup import LookupTable, from_learning
@@ -64,6 +65,7 @@ def learn(
 ) -> LearnResult:
     """Run ``episodes`` learning episodes from grid index 0; the Q table persists across them."""
     agent = _agent(env, config, rngs.agent)
+    cap = episode_step_cap(config, env.n_states)  # always finite (config.limits)
     log = StepLog(env.grid_deg, env.actions)
     successors: dict[int, int] = {}
     env.reset(seed=int(rngs.env.integers(2**31)))
@@ -74,7 +76,7 @@ def learn(
             env.set_goal(goal)
         s, _ = env.reset(options={"start": 0})
         agent.begin_episode()
-        elapsed = 0.0
+        elapsed, counted = 0.0, 0
         while True:
             t0 = clock()
             r = agent.draw()
@@ -93,7 +95,8 @@ def learn(
             if s2 != s and info["stable"]:
                 successors[s] = s2
             s = s2
-            if agent.exhausted:
+            counted += 1
+            if agent.exhausted or counted >= cap:
                 break
         log.q_tables.append(agent.table())
         agent.end_episode()
@@ -123,6 +126,7 @@ def execute(
     agent = _agent(env, config, rngs.agent)
     agent.load(table.q)
     lo, hi = config.task.execution_start
+    cap = episode_step_cap(config, env.n_states)  # a move that keeps failing must end too
     log = StepLog(env.grid_deg, env.actions)
     env.set_goal(final_goal(config.task, env.n_states) - 1)
     env.reset(seed=int(rngs.env.integers(2**31)))
@@ -130,6 +134,7 @@ def execute(
         start = int(rngs.starts.integers(lo, hi + 1)) - 1
         s, _ = env.reset(options={"start": start})
         agent.begin_episode()
+        counted = 0
         while True:
             t0 = clock()
             r = agent.draw()
@@ -144,7 +149,8 @@ def execute(
             dt = clock() - t0
             log.add(head, True, agent.epsilon, dt, env.goal, info)
             s = s2
-            if agent.exhausted:
+            counted += 1
+            if agent.exhausted or counted >= cap:
                 break
         log.q_tables.append(agent.table())
         if progress:
