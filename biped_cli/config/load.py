@@ -168,7 +168,7 @@ def validate(cfg: Config) -> Config:
                 f"task.execution_start must satisfy 1 <= low <= high <= {final - 1} "
                 f"(below the goal state {final} of joint {name}), got [{lo}, {hi}]"
             )
-    problems += cfg.physics.validate() + cfg.vision.validate()
+    problems += cfg.physics.validate() + cfg.vision.validate() + cfg.walk.validate()
     if problems:
         raise ConfigError(problems[0])
     return cfg

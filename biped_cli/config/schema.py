@@ -15,6 +15,7 @@ from typing import Any
 
 from biped_cli.config.physics import PhysicsConfig
 from biped_cli.config.vision import VisionConfig
+from biped_cli.config.walk import WalkConfig
 
 AGENT_VARIANTS = ("thesis", "standard", "value-decay")
 BACKENDS = ("grid", "pybullet")
@@ -131,6 +132,7 @@ class Config:
     )
     physics: PhysicsConfig = field(default_factory=PhysicsConfig)
     vision: VisionConfig = field(default_factory=VisionConfig)
+    walk: WalkConfig = field(default_factory=WalkConfig)
 
     @property
     def reward_rate(self) -> float:

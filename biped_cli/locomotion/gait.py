@@ -106,3 +106,12 @@ def angle_deg(pattern: GaitPattern, joint: str, t_s: float | np.ndarray) -> floa
 def angles_deg(pattern: GaitPattern, t_s: float | np.ndarray) -> dict[str, float | np.ndarray]:
     """All joint angles (deg) at time(s) t_s (s), keyed by joint name."""
     return {joint: angle_deg(pattern, joint, t_s) for joint in pattern.joints}
+
+
+def scaled(pattern: GaitPattern, period_s: float) -> GaitPattern:
+    """The same gait at another period (s): every waypoint keeps its share of the cycle."""
+    if not period_s > 0:
+        raise ConfigError(f"gait period must be > 0 s, got {period_s}")
+    k = period_s / pattern.period_s
+    times = tuple(float(t) * k for t in pattern.times_s)
+    return GaitPattern(period_s, times[:-1] + (period_s,), dict(pattern.waypoints_deg))

@@ -1,0 +1,105 @@
+"""Periodic piecewise cubics the walk tracks: value and rate at a time, in plain Python.
+
+Both references of a walk are one of these per joint and leg: the thesis gait (cubic Hermite,
+digest §2) and the strides built from the learned tables (shape-preserving monotone cubic,
+``locomotion.trajectory``). They are evaluated every physics step, so the coefficients are
+kept as Python floats and evaluated without numpy.
+"""
+
+from __future__ import annotations
+
+import bisect
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
+
+from biped_cli.locomotion.gait import GaitPattern, slopes_deg_per_s
+
+
+@dataclass(frozen=True)
+class PeriodicCubic:
+    """A piecewise cubic over one period (s): breakpoints and (c3, c2, c1, c0) per piece."""
+
+    period_s: float
+    breaks_s: tuple[float, ...]
+    coefs: tuple[tuple[float, float, float, float], ...]
+
+    def _piece(self, t_s: float) -> tuple[float, tuple[float, float, float, float]]:
+        t = t_s % self.period_s
+        i = min(max(bisect.bisect_right(self.breaks_s, t) - 1, 0), len(self.coefs) - 1)
+        return t - self.breaks_s[i], self.coefs[i]
+
+    def value(self, t_s: float) -> float:
+        """Angle (deg) at time t_s (s), time wrapping with the period."""
+        d, (c3, c2, c1, c0) = self._piece(t_s)
+        return ((c3 * d + c2) * d + c1) * d + c0
+
+    def rate(self, t_s: float) -> float:
+        """Angular rate (deg/s) at time t_s (s)."""
+        d, (c3, c2, c1, _) = self._piece(t_s)
+        return (3.0 * c3 * d + 2.0 * c2) * d + c1
+
+
+def _from_ppoly(pp, period_s: float, lo: float = 0.0) -> PeriodicCubic:
+    """Keep the pieces of a scipy PPoly that cover [lo, lo + period)."""
+    x = np.asarray(pp.x, dtype=float)
+    keep = [i for i in range(x.size - 1) if x[i] >= lo - 1e-12 and x[i] < lo + period_s - 1e-12]
+    first = keep[0]
+    if x[first] > lo + 1e-12:  # the piece straddling lo starts earlier: include it
+        first -= 1
+        keep.insert(0, first)
+    breaks = tuple(float(x[i]) - lo for i in keep)
+    coefs = tuple(tuple(float(c) for c in pp.c[:, i]) for i in keep)
+    return PeriodicCubic(period_s, breaks, coefs)
+
+
+def hermite_curve(pattern: GaitPattern, joint: str) -> PeriodicCubic:
+    """One joint of the thesis gait: cubic Hermite through its waypoints (digest §2)."""
+    times = np.asarray(pattern.times_s, dtype=float)
+    values = np.asarray(pattern.waypoints_deg[joint], dtype=float)
+    pp = CubicHermiteSpline(times, values, slopes_deg_per_s(pattern, joint))
+    return _from_ppoly(pp, pattern.period_s)
+
+
+def monotone_curve(knots_s, knots_deg, period_s: float) -> PeriodicCubic:
+    """Knots over one period [0, T] joined by a periodic PCHIP (Fritsch-Carlson).
+
+    PCHIP never overshoots between knots, so a segment of grid states that only rises stays
+    between the grid angles it visits. The knots are repeated one period either side so the
+    curve joins smoothly across the wrap.
+    """
+    t = np.asarray(knots_s, dtype=float)
+    v = np.asarray(knots_deg, dtype=float)
+    tt = np.concatenate([t[:-1] - period_s, t[:-1], t + period_s])
+    vv = np.concatenate([v[:-1], v[:-1], v])
+    return _from_ppoly(PchipInterpolator(tt, vv), period_s)
+
+
+@dataclass(frozen=True)
+class Reference:
+    """What a walk tracks: per leg and joint (hip, knee, ankle; gait convention, deg) one
+    periodic curve; the left leg's cycle starts at phase 0, the right's half a period later."""
+
+    period_s: float
+    curves: dict[str, dict[str, PeriodicCubic]]
+
+    def offset_s(self, leg: str) -> float:
+        """Where in its own cycle a leg is at pattern phase 0 (s)."""
+        return 0.0 if leg == "left" else 0.5 * self.period_s
+
+    def angles(self, leg: str, phase_s: float) -> dict[str, float]:
+        """Joint angles (deg) of ``leg`` at pattern phase ``phase_s``."""
+        t = phase_s + self.offset_s(leg)
+        return {j: c.value(t) for j, c in self.curves[leg].items()}
+
+    def rates(self, leg: str, phase_s: float) -> dict[str, float]:
+        """Joint rates (deg/s) of ``leg`` at pattern phase ``phase_s``."""
+        t = phase_s + self.offset_s(leg)
+        return {j: c.rate(t) for j, c in self.curves[leg].items()}
+
+
+def gait_reference(pattern: GaitPattern) -> Reference:
+    """The continuous thesis gait for both legs (the ablation of the table strides)."""
+    curves = {j: hermite_curve(pattern, j) for j in pattern.joints}
+    return Reference(pattern.period_s, {"left": dict(curves), "right": dict(curves)})

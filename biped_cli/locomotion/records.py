@@ -1,0 +1,63 @@
+"""What a walk leaves in memory: one record per stride, one row per physics step, the outcome.
+
+Workbooks, CSV and plots are rendered from these afterwards (``outputs.walk``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from biped_cli.sim.model import JOINT_NAMES
+
+STAGES = {"stand": 0, "walk": 1, "stop": 2, "still": 3}
+TICK_FIELDS = (
+    ("t_s", "phase_s", "stage", "torso_x_m", "torso_z_m", "torso_pitch_deg", "zmp_x_m",
+     "force_left_n", "force_right_n", "contact_left", "contact_right")
+    + tuple(f"cmd_{n}_deg" for n in JOINT_NAMES)
+    + tuple(f"q_{n}_deg" for n in JOINT_NAMES)
+)
+
+
+@dataclass
+class StrideRecord:
+    """One step: the swing of ``leg`` from ``start_s`` to its touchdown (or the walk's end)."""
+
+    stride: int
+    leg: str
+    start_s: float
+    end_s: float = float("nan")
+    torso_x_m: float = float("nan")
+    step_m: float = float("nan")  # true ankle-to-ankle advance at the touchdown
+    step_odo_m: float = float("nan")
+    est_distance_m: float = float("nan")  # odometry: leading toe to the seen ball's surface
+    true_distance_m: float = float("nan")  # simulation: leading toe to the ball's surface
+    ball_found: bool = True
+    min_zmp_margin_m: float = float("inf")
+    max_pitch_deg: float = 0.0
+    foot_xy_m: tuple[float, float] = (float("nan"), float("nan"))  # where the foot landed
+    fell: bool = False
+
+
+@dataclass
+class WalkResult:
+    """The outcome of a walk and its records."""
+
+    outcome: str  # reached, fell (ball_lost, unreachable are decided before walking)
+    fall_reason: str | None
+    strides: list[StrideRecord]
+    ticks: dict[str, np.ndarray]
+    stop_gap_m: float
+    distance_walked_m: float
+    ball_moved_m: float
+    ball_touched: bool
+    end_speed_mps: float
+    sim_s: float
+    wall_s: float
+    start_footprints: list[tuple[str, float, float]] = field(default_factory=list)
+
+    @property
+    def falls(self) -> int:
+        """Number of falls (0 or 1: a fall ends the walk)."""
+        return int(self.fall_reason is not None)

@@ -1,0 +1,189 @@
+"""The walking world: the simulator's robot standing on both feet, a ball, and the questions
+the walking controller asks (foot loads, torso pitch and rate, leg geometry) or the scorer
+asks (toe and ankle positions, the ball).
+
+The controller uses only what the robot could sense (encoders, IMU pitch and rate, foot force
+sensors); the toe, ankle and ball positions are simulator truth, for scoring and records.
+A walk is one continuous motion: nothing here saves or restores a state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from biped_cli.config.physics import PhysicsConfig
+from biped_cli.sim.client import pybullet
+from biped_cli.sim.model import JOINT_NAMES, SIDES
+from biped_cli.sim.simulator import Simulator
+
+
+@dataclass(frozen=True)
+class Motors:
+    """Position-control settings of a walk's motors."""
+
+    position_gain: float
+    velocity_gain: float
+    max_speed_rad_s: float
+
+
+@dataclass(frozen=True)
+class LegGeometry:
+    """Sagittal lengths (m) read from the model: thigh, shank, and the foot box about the
+    ankle (toe ahead, heel behind, height below)."""
+
+    thigh_m: float
+    shank_m: float
+    ankle_to_toe_m: float
+    ankle_to_heel_m: float
+    foot_height_m: float
+
+
+@dataclass
+class FootLoads:
+    """One ground-contact query: normal force (N) and force-weighted x moment per foot, the
+    x of each foot's contact points, and the first other link touching the ground."""
+
+    force: dict[str, float]
+    moment: dict[str, float]
+    xs: dict[str, list[float]]
+    other_link: str | None
+
+    def zmp_x(self) -> float | None:
+        """Centre of pressure x (m) of the foot contacts; None with no foot loaded."""
+        total = self.force["left"] + self.force["right"]
+        return (self.moment["left"] + self.moment["right"]) / total if total > 0 else None
+
+    def zmp_margin(self) -> float:
+        """Fore-aft distance (m) of the ZMP inside the contacts' x extent (+ inside)."""
+        zmp, pts = self.zmp_x(), self.xs["left"] + self.xs["right"]
+        if zmp is None or not pts:
+            return float("-inf")
+        return min(zmp - min(pts), max(pts) - zmp)
+
+    def sole_centre_x(self, side: str) -> float | None:
+        """Mid x (m) of one foot's contact points, or None without any."""
+        pts = self.xs[side]
+        return 0.5 * (min(pts) + max(pts)) if pts else None
+
+
+class WalkWorld(Simulator):
+    """The robot standing upright on both feet, ankles at x = 0, optionally guided."""
+
+    def __init__(self, physics: PhysicsConfig, motors: Motors, guide: bool) -> None:
+        super().__init__(physics)
+        self.motors = motors
+        p = self._p
+        self._foot = {s: self._link[f"{s}_foot"] for s in SIDES}
+        self._names = {v: k for k, v in self._link.items()}
+        y = p.getLinkState(self._robot, self._foot["left"], computeForwardKinematics=1)[0][1]
+        shape = p.getCollisionShapeData(self._robot, self._foot["left"])[0]
+        centre_x = self._centre_offset_x("left")
+        self.place({n: 0.0 for n in JOINT_NAMES}, "left_foot", (centre_x, y))
+        self.geometry = self._measure(shape[3])
+        if guide:
+            self.add_sagittal_guide()
+        self.drive({n: 0.0 for n in JOINT_NAMES})
+        self._ball: int | None = None
+
+    def _centre_offset_x(self, side: str) -> float:
+        state = self._p.getLinkState(self._robot, self._foot[side], computeForwardKinematics=1)
+        return state[0][0] - state[4][0]  # box centre ahead of the ankle (zero pose)
+
+    def _measure(self, box) -> LegGeometry:
+        p, r = self._p, self._robot
+        frame = lambda link: np.array(  # noqa: E731
+            p.getLinkState(r, self._link[link], computeForwardKinematics=1)[4]
+        )
+        hip, knee, ankle = frame("left_thigh"), frame("left_shank"), frame("left_foot")
+        ahead = self._centre_offset_x("left")
+        return LegGeometry(
+            float(np.linalg.norm(hip - knee)), float(np.linalg.norm(knee - ankle)),
+            ahead + box[0] / 2, box[0] / 2 - ahead, float(box[2]),
+        )
+
+    def add_ball(self, x_m: float, y_m: float, radius_m: float, mass_kg: float) -> None:
+        """A solid sphere resting on the ground with its centre above (x, y)."""
+        p = self._p
+        shape = p.createCollisionShape(p.GEOM_SPHERE, radius=radius_m)
+        self._ball = p.createMultiBody(
+            baseMass=mass_kg, baseCollisionShapeIndex=shape, basePosition=[x_m, y_m, radius_m]
+        )
+        p.changeDynamics(
+            self._ball, -1, lateralFriction=self.physics.lateral_friction,
+            rollingFriction=0.001, localInertiaDiagonal=[0.4 * mass_kg * radius_m**2] * 3,
+        )
+
+    def drive(self, angles_rad: dict[str, float], rates_rad_s: dict[str, float] | None = None):
+        """Position control towards ``angles_rad`` with velocity feed-forward, within the
+        effort limits (the motors' own constraint, no torque computed here)."""
+        m, rates = self.motors, rates_rad_s or {}
+        for name, q in angles_rad.items():
+            self._p.setJointMotorControl2(
+                self._robot, self._joint[name], pybullet.POSITION_CONTROL,
+                targetPosition=q, targetVelocity=rates.get(name, 0.0),
+                force=self._effort[name], positionGain=m.position_gain,
+                velocityGain=m.velocity_gain, maxVelocity=m.max_speed_rad_s,
+            )
+
+    def joint_angles_rad(self) -> dict[str, float]:
+        """Encoder angles (rad) of every actuated joint."""
+        states = self._p.getJointStates(self._robot, self._indices)
+        return {n: s[0] for n, s in zip(JOINT_NAMES, states)}
+
+    def torso_pitch(self) -> tuple[float, float]:
+        """IMU: torso pitch (rad, + leaning forward) and pitch rate (rad/s)."""
+        _, orn = self._p.getBasePositionAndOrientation(self._robot)
+        return self._p.getEulerFromQuaternion(orn)[1], self._p.getBaseVelocity(self._robot)[1][1]
+
+    def foot_loads(self) -> FootLoads:
+        """Foot force sensors (and the fall test's other links) from one contact query."""
+        force = {s: 0.0 for s in SIDES}
+        moment = {s: 0.0 for s in SIDES}
+        xs: dict[str, list[float]] = {s: [] for s in SIDES}
+        other = None
+        side_of = {v: k for k, v in self._foot.items()}
+        for c in self._p.getContactPoints(bodyA=self._robot, bodyB=self._plane):
+            if c[9] <= 0.0:
+                continue
+            side = side_of.get(c[3])
+            if side is None:
+                other = other or self._names[c[3]]
+                continue
+            force[side] += c[9]
+            moment[side] += c[9] * c[6][0]
+            xs[side].append(c[6][0])
+        return FootLoads(force, moment, xs, other)
+
+    def ankle_x(self, side: str) -> float:
+        """True x (m) of a foot's ankle (simulator truth: scoring and records)."""
+        return self._p.getLinkState(self._robot, self._foot[side], computeForwardKinematics=1)[4][0]
+
+    def toe_x(self, side: str) -> float:
+        """True x (m) of a foot's front edge, sole or top (simulator truth)."""
+        p, g = self._p, self.geometry
+        pos, orn = p.getLinkState(self._robot, self._foot[side], computeForwardKinematics=1)[4:6]
+        return max(
+            p.multiplyTransforms(pos, orn, [g.ankle_to_toe_m, 0.0, z], [0, 0, 0, 1])[0][0]
+            for z in (0.0, -g.foot_height_m)
+        )
+
+    def leading_toe_x(self) -> float:
+        """True x (m) of the front edge of the foot further ahead."""
+        return max(self.toe_x(s) for s in SIDES)
+
+    def ball_position(self) -> np.ndarray | None:
+        """The ball's centre (m), or None without a ball."""
+        if self._ball is None:
+            return None
+        return np.array(self._p.getBasePositionAndOrientation(self._ball)[0])
+
+    def ball_touched(self) -> bool:
+        """True while any robot link touches the ball."""
+        return self._ball is not None and bool(self._p.getContactPoints(self._robot, self._ball))
+
+    def torso_speed(self) -> float:
+        """Magnitude of the torso's linear velocity (m/s)."""
+        return float(np.linalg.norm(self._p.getBaseVelocity(self._robot)[0]))
+
