@@ -35,3 +35,21 @@ class NotFoundError(BipedError):
     """Detection ran but found no ball (not a crash, not a guess)."""
 
     exit_code = 10
+
+
+class WalkFellError(BipedError):
+    """The walk ended in a fall (its run folder is complete and says so)."""
+
+    exit_code = 20
+
+
+class BallLostError(BipedError):
+    """The ball should be in view but detection did not find it: the walk never started."""
+
+    exit_code = 21
+
+
+class UnreachableError(BipedError):
+    """The ball is behind, outside the view, too far or too far aside for a walk."""
+
+    exit_code = 22

@@ -27,6 +27,7 @@ from biped_cli.cli.options import (
     TableStrides,
     opt,
 )
+from biped_cli.cli.walk import walk as walk_command
 from biped_cli.config import dump_yaml, resolve
 from biped_cli.errors import BipedError
 
@@ -209,6 +210,9 @@ def gait(
 
     ensure_writable(out_file.parent)
     out.print(f"wrote {plot_gait(THESIS_GAIT, out_file)}")
+
+
+app.command("walk")(walk_command)
 
 
 @app.command("config")

@@ -5,7 +5,7 @@ Workbooks, CSV and plots are rendered from these afterwards (``outputs.walk``).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -55,7 +55,7 @@ class WalkResult:
     end_speed_mps: float
     sim_s: float
     wall_s: float
-    start_footprints: list[tuple[str, float, float]] = field(default_factory=list)
+    foot_m: tuple[float, float] = (0.15, 0.09)  # sole ahead of / behind the ankle (m)
 
     @property
     def falls(self) -> int:

@@ -57,5 +57,6 @@ def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
             end_speed_mps=world.torso_speed(),
             sim_s=world.sim_time_s,
             wall_s=time.perf_counter() - t0,
+            foot_m=(world.geometry.ankle_to_toe_m, world.geometry.ankle_to_heel_m),
         )
     return result

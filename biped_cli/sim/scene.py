@@ -96,6 +96,22 @@ def robot_camera(cfg: VisionConfig, urdf_path: Path | None = None) -> CameraPose
     return camera_from_urdf(Path(urdf_path) if urdf_path is not None else resolve_urdf(None))
 
 
+def in_view(cfg: VisionConfig, camera: CameraPose, view, proj, ball_xy) -> bool:
+    """Whether the ball's centre at ``ball_xy`` projects inside the camera image."""
+    centre = (float(ball_xy[0]), float(ball_xy[1]), cfg.ball_radius_m)
+    px = project(centre, view, proj, cfg.image_width, cfg.image_height)
+    near = np.linalg.norm(np.subtract(centre, camera.eye)) < cfg.ball_radius_m + cfg.near_m
+    return px is not None and not near and (0 <= px[0] < cfg.image_width
+                                            and 0 <= px[1] < cfg.image_height)
+
+
+def ball_in_view(cfg: VisionConfig, ball_xy) -> bool:
+    """Whether the torso camera would see a ball centred above ``ball_xy``."""
+    camera = robot_camera(cfg)
+    view, proj = camera_matrices(cfg, camera)
+    return in_view(cfg, camera, view, proj, ball_xy)
+
+
 def camera_matrices(cfg: VisionConfig, cam: CameraPose) -> tuple[np.ndarray, np.ndarray]:
     """View and projection matrices (4x4, column-vector convention) of a camera pose."""
     target = np.add(cam.eye, cam.forward)
@@ -159,12 +175,8 @@ class SceneRenderer:
 
     def check_in_view(self, ball_xy) -> None:
         """Raise ConfigError unless the ball centre projects inside the image."""
-        cfg = self.cfg
-        centre = (float(ball_xy[0]), float(ball_xy[1]), cfg.ball_radius_m)
-        px = project(centre, self.view, self.proj, cfg.image_width, cfg.image_height)
-        near = np.linalg.norm(np.subtract(centre, self.camera.eye)) < cfg.ball_radius_m + cfg.near_m
-        if px is None or near or not (0 <= px[0] < cfg.image_width and
-                                      0 <= px[1] < cfg.image_height):
+        if not in_view(self.cfg, self.camera, self.view, self.proj, ball_xy):
+            centre = (float(ball_xy[0]), float(ball_xy[1]))
             raise ConfigError(f"ball at x={centre[0]:.2f} y={centre[1]:.2f} m is outside the "
                               f"camera's view; try e.g. --ball 1.5 0")
 

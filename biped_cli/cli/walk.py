@@ -1,0 +1,51 @@
+"""The thin ``biped walk`` command (registered on the app in ``cli.app``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from biped_cli.cli.console import err, out
+from biped_cli.cli.options import ConfigFile, Quiet, Results, Seed, Store, opt
+from biped_cli.config import resolve
+
+WalkBall = Annotated[
+    tuple[float, float],
+    typer.Option(metavar="X Y", help="True ball centre on the ground, world metres (the robot "
+                 "stands at the origin facing +x)."),
+]
+
+
+def walk(
+    ball: WalkBall,
+    seed: Seed = None,
+    config: ConfigFile = None,
+    results: Results = Path("results"),
+    store: Store = None,
+    guide: Annotated[str | None, opt("sagittal or none [config walk.guide].", "GUIDE")] = None,
+    trajectory: Annotated[str | None, opt("tables (strides from the learned tables) or gait "
+                                          "(the continuous thesis gait) [config "
+                                          "walk.trajectory].", "KIND")] = None,
+    quiet: Quiet = False,
+) -> None:
+    """See the ball, reuse or learn the tables, walk to it and stop in front of it."""
+    from biped_cli.cli.app import _command_line
+    from biped_cli.experiments.walk import WalkRequest, raise_for, run_walk
+
+    cfg = resolve(config, {"run": {"seed": seed},
+                           "walk": {"guide": guide, "trajectory": trajectory}})
+    req = WalkRequest(tuple(ball), results, store or results / "lookup.sqlite", _command_line())
+    outcome = run_walk(cfg, req, None if quiet else err.print)
+    info = outcome.info
+    if not quiet and info["outcome"] in ("reached", "fell"):
+        t = info["timings_s"]
+        out.print(
+            f"{info['outcome']}: {info['strides']} strides, {info['distance_walked_m']:.2f} m "
+            f"walked, stop gap {info['stop_gap_m']:.3f} m, falls {info['falls']} "
+            f"(guide {info['guide']}, trajectory {info['trajectory']}); walk "
+            f"{t['walk_s']:.2f} s wall for {t['simulated_s']:.1f} s simulated"
+        )
+        out.print(f"wrote {outcome.folder}")
+    raise_for(outcome)

@@ -1,0 +1,191 @@
+"""``biped walk``: see the ball, decide on the tables, walk to it, stop (thesis 8.1, 9.3).
+
+1. See: render the torso camera's view, detect and localize the ball (``scenario.sight``);
+   its rounded position is the scenario key of the lookup store (9.3.1).
+2. Decide: reuse the stored segment tables of that scenario (execution phase), or learn
+   the missing ones first (learning phase) (9.4.3; ``locomotion.trajectory``).
+3. Walk with the strides built from the tables (or, ``--trajectory gait``, the continuous
+   thesis gait: the ablation), aiming at the ball where it was seen.
+4. Stop, and score the stop against the simulation's truth.
+
+The run folder is built under a temporary name and appears whole. Outcomes other than
+``reached`` also leave a complete folder, then raise their error (distinct exit codes).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from biped_cli.atomic import atomic_dir
+from biped_cli.config import Config, dump_yaml
+from biped_cli.errors import (
+    BallLostError,
+    ConfigError,
+    NotFoundError,
+    UnreachableError,
+    WalkFellError,
+)
+from biped_cli.experiments.runfolder import ensure_writable, now, write_metadata
+from biped_cli.experiments.scenario import sight, with_scenario
+from biped_cli.locomotion.curves import Reference, gait_reference
+from biped_cli.locomotion.gait import THESIS_GAIT, scaled
+from biped_cli.locomotion.trajectory import obtain_tables, table_curves
+from biped_cli.locomotion.walking import walk
+from biped_cli.outputs.walk import write_walk_outputs
+from biped_cli.sim.scene import ball_in_view
+
+
+@dataclass(frozen=True)
+class WalkRequest:
+    """What ``biped walk`` was asked: the ball's true position and where to write."""
+
+    ball_xy: tuple[float, float]
+    results: Path
+    store: Path
+    command: str = "biped walk"
+
+
+@dataclass(frozen=True)
+class WalkOutcome:
+    """A finished walk mission: its folder and run.json record."""
+
+    folder: Path
+    info: dict
+
+
+def check_ball(config: Config, xy) -> tuple[float, float]:
+    """The ball position as floats; ConfigError for non-numbers or a ball inside the robot."""
+    x, y = (float(v) for v in xy)
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise ConfigError(f"--ball must be two finite numbers (m), got {x} {y}")
+    inside = config.vision.ball_radius_m + 0.15  # the sole reaches 0.15 m ahead of the ankle
+    if abs(x) < inside and abs(y) < inside:
+        raise ConfigError(f"ball at x={x:.2f} y={y:.2f} m overlaps the robot; put it ahead, "
+                          "e.g. --ball 1.5 0")
+    return x, y
+
+
+def _unreachable(config: Config, xy) -> str | None:
+    """Why the robot cannot set out for a ball seen at ``xy`` (world m), or None."""
+    w, (x, y) = config.walk, xy
+    if x <= 0:
+        return f"the ball is behind the robot (x={x:.2f} m)"
+    if x > w.max_range_m:
+        return f"the ball is {x:.2f} m ahead, beyond walk.max_range_m = {w.max_range_m} m"
+    if x < w.min_range_m:
+        return f"the ball is only {x:.2f} m ahead, nearer than walk.min_range_m"
+    if abs(y) > w.max_lateral_m:
+        return f"the ball is {y:+.2f} m aside, beyond walk.max_lateral_m = {w.max_lateral_m} m"
+    return None
+
+
+def folder_name(config: Config, xy) -> str:
+    """``walk-<trajectory>-<guide>-x<X>-y<Y>-s<seed>-<hash of the config>``."""
+    digest = hashlib.sha256(dump_yaml(config).encode()).hexdigest()[:8]
+    w = config.walk
+    return f"walk-{w.trajectory}-{w.guide}-x{xy[0]:.2f}-y{xy[1]:.2f}-s{config.run.seed}-{digest}"
+
+
+def reference(config: Config, store: Path) -> tuple[Reference, float, dict]:
+    """The reference to walk, the odometry slip that goes with it, and the tables' story."""
+    pattern = scaled(THESIS_GAIT, config.walk.period_s)
+    if config.walk.trajectory == "gait":
+        return gait_reference(pattern), config.walk.odo_slip_gait_m, {"phase": "none"}
+    tables = obtain_tables(config, pattern, store)
+    ref = Reference(pattern.period_s, table_curves(config, pattern, tables))
+    story = {"phase": tables.phase, "learned": tables.learned, "reused": tables.reused,
+             "seconds": tables.seconds}
+    return ref, config.walk.odo_slip_tables_m, story
+
+
+def see(config: Config, req: WalkRequest, timings: dict) -> tuple[Config, dict]:
+    """Step 1: the sighting (config keyed by its scenario) or the outcome that ends here."""
+    t0 = time.perf_counter()
+    if not ball_in_view(config.vision, req.ball_xy):
+        why = "behind the robot" if req.ball_xy[0] <= 0 else "outside the camera's view"
+        return config, {"outcome": "unreachable", "reason": f"the ball is {why}"}
+    try:
+        seen = sight(config, req.results, req.ball_xy)
+    except NotFoundError:
+        timings["see_s"] = time.perf_counter() - t0
+        return config, {"outcome": "ball_lost", "reason": "no ball found in the camera view"}
+    timings["see_s"] = time.perf_counter() - t0
+    xyz = (seen.summary["localization"] or {}).get("world_xyz_m")
+    if xyz is None:
+        return config, {"outcome": "ball_lost", "reason": "the ball could not be localized"}
+    info = {"scenario": seen.scenario, "seen_ball_xy_m": [xyz[0], xyz[1]],
+            "detection_folder": str(seen.folder)}
+    why = _unreachable(config, xyz[:2])
+    if why is not None:
+        info.update(outcome="unreachable", reason=why)
+    return with_scenario(config, seen.scenario), info
+
+
+def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
+    """The whole mission; the folder is complete whatever the outcome (see ``raise_for``)."""
+    say = say or (lambda line: None)
+    xy = check_ball(config, req.ball_xy)
+    req = dataclasses.replace(req, ball_xy=xy)
+    results = ensure_writable(req.results)
+    started, timings = now(), {}
+    config, info = see(config, req, timings)
+    w = config.walk
+    info.update(guide=w.guide, trajectory=w.trajectory, ball_xy_m=list(xy), phase="none")
+    result = None
+    if "outcome" not in info:
+        say(f"ball seen at x={info['seen_ball_xy_m'][0]:.2f} y={info['seen_ball_xy_m'][1]:.2f}"
+            f" m -> scenario {info['scenario']}")
+        ref, slip, story = reference(config, req.store)
+        timings["tables_s"] = story.get("seconds", 0.0)
+        info["phase"] = story["phase"] if w.trajectory == "tables" else "none"
+        info["tables"] = story
+        if w.trajectory == "tables":
+            verb = "reused" if story["phase"] == "execution" else "learned"
+            n = story["reused"] if verb == "reused" else story["learned"]
+            say(f"tables: {verb} {n} segment tables ({story['phase']} phase) in "
+                f"{story['seconds']:.2f} s")
+        result = walk(config, ref, xy, info["seen_ball_xy_m"][0], slip)
+        timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
+        info.update(_walk_info(result))
+    folder = results / folder_name(config, xy)
+    with atomic_dir(folder) as tmp:
+        t0 = time.perf_counter()
+        label = {"guide": w.guide, "trajectory": w.trajectory, "phase": info["phase"]}
+        if result is not None:
+            write_walk_outputs(tmp, result, label, xy, config.vision.ball_radius_m,
+                               result.foot_m, w.tick_decimation)
+        timings["outputs_s"] = time.perf_counter() - t0
+        write_metadata(tmp, config, req.command, {
+            "command": "walk", "started": started, "finished": now(), **info,
+            "timings_s": timings,
+        })
+    return WalkOutcome(folder, json.loads((folder / "run.json").read_text(encoding="utf-8")))
+
+
+def _walk_info(result) -> dict:
+    return {
+        "outcome": result.outcome, "fall_reason": result.fall_reason,
+        "stop_gap_m": result.stop_gap_m, "falls": result.falls,
+        "strides": len(result.strides), "distance_walked_m": result.distance_walked_m,
+        "ball_moved_m": result.ball_moved_m, "ball_touched": result.ball_touched,
+        "end_speed_mps": result.end_speed_mps,
+    }
+
+
+def raise_for(outcome: WalkOutcome) -> None:
+    """The error of an outcome other than reached (each with its own exit code)."""
+    info = outcome.info
+    where = f"; see {outcome.folder}"
+    if info["outcome"] == "fell":
+        raise WalkFellError(f"the robot fell ({info['fall_reason']}) after "
+                            f"{info['strides']} strides{where}")
+    if info["outcome"] == "ball_lost":
+        raise BallLostError(f"{info['reason']}{where}")
+    if info["outcome"] == "unreachable":
+        raise UnreachableError(f"{info['reason']}{where}")
