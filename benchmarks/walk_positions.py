@@ -1,0 +1,50 @@
+"""Walk to the ball at 20 positions (0.8-3.0 m toe-to-ball, lateral -0.1..0.1 m) with the
+table strides and with the continuous gait; print one table per trajectory.
+
+Run: python benchmarks/walk_positions.py  (about a minute per trajectory)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from biped_cli.config import resolve
+from biped_cli.experiments.walk import reference
+from biped_cli.locomotion.walking import walk
+
+START_TOE_M = 0.15  # ankles at x = 0, the sole reaches 0.15 m ahead
+
+
+def main() -> None:
+    base = resolve(None, {"run": {"scenario": "bench"}})
+    store = Path(tempfile.mkdtemp()) / "lookup.sqlite"
+    r = base.vision.ball_radius_m
+    for kind in ("tables", "gait"):
+        cfg = dataclasses.replace(base, walk=dataclasses.replace(base.walk, trajectory=kind))
+        ref, slip, _ = reference(cfg, store)
+        lo, hi = cfg.walk.stop_band_m
+        print(f"\n### trajectory {kind}, guide {cfg.walk.guide}\n")
+        print("| D (m) | y (m) | outcome | gap (m) | band | strides | ball touched | wall (s) |")
+        print("|---|---|---|---|---|---|---|---|")
+        gaps, ok, falls = [], 0, 0
+        for k, d in enumerate(np.linspace(0.8, 3.0, 20)):
+            y = (-0.1, -0.05, 0.0, 0.05, 0.1)[k % 5]
+            x = START_TOE_M + d + r
+            res = walk(cfg, ref, (x, y), x, slip)  # aims at the true ball: no vision error
+            band = lo <= res.stop_gap_m <= hi and res.outcome == "reached"
+            ok, falls = ok + band, falls + res.falls
+            gaps.append(res.stop_gap_m)
+            print(f"| {d:.2f} | {y:+.2f} | {res.outcome} | {res.stop_gap_m:.3f} | "
+                  f"{'yes' if band else 'NO'} | {len(res.strides)} | "
+                  f"{'YES' if res.ball_touched else 'no'} | {res.wall_s:.2f} |")
+        g = np.array(gaps)
+        print(f"\nin band {ok}/20, falls {falls}, gap mean {np.nanmean(g):.3f} "
+              f"sd {np.nanstd(g):.3f} min {np.nanmin(g):.3f} max {np.nanmax(g):.3f}")
+
+
+if __name__ == "__main__":
+    main()
