@@ -6,7 +6,7 @@ import sys
 
 import typer
 
-from biped_cli.cli import runs, studies  # noqa: F401  (they register their commands)
+from biped_cli.cli import runs, studies, walk  # noqa: F401  (they register their commands)
 from biped_cli.cli.app import app
 from biped_cli.errors import BipedError
 
