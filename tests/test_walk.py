@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pytest
 from openpyxl import load_workbook
+from PIL import Image
 
 from biped_cli.locomotion.gait import THESIS_GAIT, scaled
 from biped_cli.locomotion.trajectory import (
@@ -67,8 +68,17 @@ def test_walk_reaches_the_ball_and_writes_its_folder(cli, tmp_path):
     assert 0.05 <= info["stop_gap_m"] <= 0.30
     assert info["phase"] == "learning" and info["guide"] == "sagittal"
     for name in ("Walk.xlsx", "ticks.csv", "walk_progress.png", "walk_joints.png",
-                 "walk_footprints.png", "config.yaml", "command.txt"):
+                 "walk_footprints.png", "walk.gif", "config.yaml", "command.txt"):
         assert (folder / name).is_file()
+    assert (folder / "command.txt").read_text().startswith("biped walk --ball 1.1 0")
+    with Image.open(folder / "walk.gif") as gif:
+        assert gif.n_frames > 10 and gif.size[0] > gif.size[1]
+    # re-localized from the live camera at every touchdown while the ball is in view, with the
+    # robot's own (odometry) camera pose: close to the truth, not equal to it
+    looks = info["looks"]
+    assert len(looks) >= info["strides"] - 1 and info["relocalized"] >= len(looks) - 2
+    errors = [abs(k["ball_x_est_m"] - 1.1) for k in looks if k["found"]]
+    assert max(errors) < 0.1 and min(errors) > 0.0
     sheet = load_workbook(folder / "Walk.xlsx")["Strides"]
     rows = list(sheet.values)
     assert rows[0][0] == "Stride" and len(rows) - 1 == info["strides"]
@@ -95,3 +105,45 @@ def test_unreachable_ball_exit_code(cli, tmp_path, ball):
     assert code == 22 and err.count("\n") == 1, err
     (folder,) = tmp_path.glob("walk-*")
     assert json.loads((folder / "run.json").read_text())["outcome"] == "unreachable"
+
+
+class _BlindEyes:
+    """Eyes that expect the ball in view and never find it."""
+
+    def __init__(self):
+        self.looks = []
+
+    def look(self, t, hip_x, hip_z, pitch, guess):
+        from biped_cli.locomotion.eyes import Look
+
+        look = Look(t, True, False, None, np.zeros((2, 2, 3), np.uint8))
+        self.looks.append(look)
+        return look
+
+    def close(self):
+        pass
+
+
+def test_a_ball_missed_twice_in_view_is_lost_and_the_robot_stops(config):
+    from types import SimpleNamespace
+
+    from biped_cli.locomotion.records import StrideRecord
+    from biped_cli.locomotion.walking import Watch
+
+    world = SimpleNamespace(
+        sim_time_s=1.0, joint_angles_rad=lambda: {f"{s}_{j}": 0.0 for s in ("left", "right")
+                                                  for j in ("hip_pitch", "knee_pitch",
+                                                            "ankle_pitch")},
+        torso_pitch=lambda: (0.0, 0.0), render_side=lambda w, h: np.zeros((h, w, 3), np.uint8),
+        geometry=SimpleNamespace(thigh_m=0.38, shank_m=0.38, foot_height_m=0.1))
+    ctl = SimpleNamespace(stage="walk", target=1.5, odo=SimpleNamespace(
+        ankle={"left": 0.3, "right": 0.1}, toe_x=0.45),
+        strides=[StrideRecord(0, "left", 0.0)])
+    watch = Watch(config, world, ctl, None)
+    watch.eyes = _BlindEyes()
+    for k in (1, 2):
+        ctl.strides.append(StrideRecord(k, "right", float(k)))
+        watch.after_tick()
+        assert watch.lost is (k == 2)
+    assert ctl.target == 0.45  # aims where it stands: the next step is the last
+    assert [s.ball_found for s in ctl.strides[:-1]] == [False, False]

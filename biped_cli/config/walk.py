@@ -76,6 +76,17 @@ class WalkConfig:
                              "FIFA size 5 ball (0.41-0.45 kg)")
     tick_decimation: int = _f(4, "ticks.csv keeps every n-th physics step")
 
+    relocalize: bool = _f(True, "look for the ball again from the live torso camera at every "
+                          "touchdown and re-aim the stop", "thesis 8.1 step 2, 8.3")
+    look_size_px: tuple[int, int] = _f((320, 240), "torso-camera frame size of a look at a near "
+                                       "ball (px); renders 4x faster than the full size")
+    look_full_size_beyond_m: float = _f(2.0, "a ball estimated farther than this (m) is looked "
+                                        "at in the full vision.image_width x image_height")
+    lost_after_misses: int = _f(2, "the ball is lost after this many touchdowns in a row at "
+                                "which it should be in view but is not found")
+    gif_fps: float = _f(4.0, "frames per simulated second in walk.gif (0: no GIF)")
+    gif_size_px: tuple[int, int] = _f((240, 180), "size of each walk.gif panel (px)")
+
     def validate(self) -> list[str]:
         """Human-readable problems with these settings (empty when fine)."""
         problems = []
@@ -98,6 +109,12 @@ class WalkConfig:
             problems.append("walk.min_range_m must be > 0 and below walk.max_range_m")
         if not 0 < self.touchdown_phase < 1:
             problems.append(f"walk.touchdown_phase must be in (0, 1), got {self.touchdown_phase}")
+        if self.lost_after_misses < 1:
+            problems.append(f"walk.lost_after_misses must be >= 1, got {self.lost_after_misses}")
+        if not 0 <= self.gif_fps <= 30:
+            problems.append(f"walk.gif_fps must be in 0..30, got {self.gif_fps}")
+        if not all(16 <= v <= 1280 for v in self.gif_size_px):
+            problems.append(f"walk.gif_size_px must be 16..1280 px each, got {self.gif_size_px}")
         return problems
 
     @property

@@ -31,6 +31,7 @@ from biped_cli.errors import (
     UnreachableError,
     WalkFellError,
 )
+from biped_cli.experiments.detection import load_reference
 from biped_cli.experiments.runfolder import ensure_writable, now, write_metadata
 from biped_cli.experiments.scenario import sight, with_scenario
 from biped_cli.locomotion.curves import Reference, gait_reference
@@ -150,7 +151,8 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
             n = story["reused"] if verb == "reused" else story["learned"]
             say(f"tables: {verb} {n} segment tables ({story['phase']} phase) in "
                 f"{story['seconds']:.2f} s")
-        result = walk(config, ref, xy, info["seen_ball_xy_m"][0], slip)
+        result = walk(config, ref, xy, info["seen_ball_xy_m"][0], slip,
+                      reference_bgr=load_reference(config.vision))
         timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
         info.update(_walk_info(result))
     folder = results / folder_name(config, xy)
@@ -159,10 +161,10 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
         label = {"guide": w.guide, "trajectory": w.trajectory, "phase": info["phase"]}
         if result is not None:
             write_walk_outputs(tmp, result, label, xy, config.vision.ball_radius_m,
-                               result.foot_m, w.tick_decimation)
+                               result.foot_m, w.tick_decimation, w.gif_fps)
         timings["outputs_s"] = time.perf_counter() - t0
         write_metadata(tmp, config, req.command, {
-            "command": "walk", "started": started, "finished": now(), **info,
+            "started": started, "finished": now(), **info,
             "timings_s": timings,
         })
     return WalkOutcome(folder, json.loads((folder / "run.json").read_text(encoding="utf-8")))
@@ -175,6 +177,8 @@ def _walk_info(result) -> dict:
         "strides": len(result.strides), "distance_walked_m": result.distance_walked_m,
         "ball_moved_m": result.ball_moved_m, "ball_touched": result.ball_touched,
         "end_speed_mps": result.end_speed_mps,
+        "relocalized": sum(k["found"] for k in result.looks),
+        "looks": result.looks,
     }
 
 
@@ -186,6 +190,9 @@ def raise_for(outcome: WalkOutcome) -> None:
         raise WalkFellError(f"the robot fell ({info['fall_reason']}) after "
                             f"{info['strides']} strides{where}")
     if info["outcome"] == "ball_lost":
-        raise BallLostError(f"{info['reason']}{where}")
+        reason = info.get("reason") or (
+            f"the ball was lost from the camera's view after {info['strides']} strides; the "
+            "robot stopped")
+        raise BallLostError(f"{reason}{where}")
     if info["outcome"] == "unreachable":
         raise UnreachableError(f"{info['reason']}{where}")

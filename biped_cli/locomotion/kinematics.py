@@ -37,6 +37,14 @@ def ankle_x(geo: LegGeometry, pitch: float, leg: Leg) -> float:
     return geo.thigh_m * math.sin(thigh) + geo.shank_m * math.sin(shank)
 
 
+def ankle_below_hip(geo: LegGeometry, pitch: float, leg: Leg) -> float:
+    """Height (m) of the hip above the ankle, from the torso pitch and encoders."""
+    hip, knee, _ = leg
+    thigh = hip - pitch
+    shank = thigh - knee
+    return geo.thigh_m * math.cos(thigh) + geo.shank_m * math.cos(shank)
+
+
 def split_stance(geo: LegGeometry, leading: str, dx_m: float) -> dict[str, Leg]:
     """Standing on both feet where they landed, ``dx_m`` apart (ankle to ankle, ``leading``
     ahead): straight legs, soles flat, torso upright midway between the ankles."""

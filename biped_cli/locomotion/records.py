@@ -5,7 +5,7 @@ Workbooks, CSV and plots are rendered from these afterwards (``outputs.walk``).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -44,7 +44,7 @@ class StrideRecord:
 class WalkResult:
     """The outcome of a walk and its records."""
 
-    outcome: str  # reached, fell (ball_lost, unreachable are decided before walking)
+    outcome: str  # reached, fell, ball_lost (unreachable is decided before walking)
     fall_reason: str | None
     strides: list[StrideRecord]
     ticks: dict[str, np.ndarray]
@@ -56,6 +56,8 @@ class WalkResult:
     sim_s: float
     wall_s: float
     foot_m: tuple[float, float] = (0.15, 0.09)  # sole ahead of / behind the ankle (m)
+    looks: list = field(default_factory=list)  # re-localizations: t, expected, found, x
+    film: list = field(default_factory=list)  # (t_s, side view RGB, last torso view RGB)
 
     @property
     def falls(self) -> int:

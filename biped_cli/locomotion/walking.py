@@ -1,7 +1,11 @@
-"""One walk from standing to standing still: build the world, run the controller, score it.
+"""One walk from standing to standing still: build the world, run the controller, watch the
+ball, score the stop.
 
-The ball in the world is where it really is; the controller aims at where the robot saw
-it (``seen_ball_x_m``). A walk is never reset or restored: a fall ends it.
+The ball in the world is where it really is; the controller aims at where the robot saw it
+(``seen_ball_x_m``), and, with ``walk.relocalize``, at where it sees it again from the live
+camera at every touchdown (``locomotion.eyes``). A ball that should be in view but is missed
+``walk.lost_after_misses`` times in a row is lost: the robot stops at its next step and the
+walk ends ``ball_lost``. A walk is never reset or restored: a fall ends it.
 """
 
 from __future__ import annotations
@@ -13,6 +17,7 @@ import numpy as np
 from biped_cli.config import Config
 from biped_cli.locomotion.controller import WalkController
 from biped_cli.locomotion.curves import Reference
+from biped_cli.locomotion.eyes import Eyes, hip_estimate
 from biped_cli.locomotion.records import TICK_FIELDS, WalkResult
 from biped_cli.sim.walkworld import Motors, WalkWorld
 
@@ -23,9 +28,64 @@ def motors(config: Config) -> Motors:
     return Motors(w.position_gain, w.velocity_gain, w.max_joint_speed_rad_s)
 
 
+class Watch:
+    """Re-localization at each touchdown, and the frames of the film."""
+
+    def __init__(self, config: Config, world: WalkWorld, ctl: WalkController,
+                 reference_bgr: np.ndarray | None) -> None:
+        self.cfg, self.world, self.ctl = config.walk, world, ctl
+        self.radius = config.vision.ball_radius_m
+        self.eyes = None if reference_bgr is None else Eyes(config, world, reference_bgr)
+        self.misses, self.lost = 0, False
+        self.seen_strides = 1
+        self.film: list[tuple[float, np.ndarray, np.ndarray | None]] = []
+        self.next_frame_s = 0.0
+
+    def after_tick(self) -> None:
+        """Look again after a touchdown; keep a side-view frame every ``1 / gif_fps`` s."""
+        ctl, t = self.ctl, self.world.sim_time_s
+        if self.eyes is not None and len(ctl.strides) > self.seen_strides:
+            self.seen_strides = len(ctl.strides)
+            self._look(t)
+        if self.cfg.gif_fps > 0 and t >= self.next_frame_s:
+            self.next_frame_s = t + 1.0 / self.cfg.gif_fps
+            w, h = self.cfg.gif_size_px
+            last = self.eyes.looks[-1].frame if self.eyes and self.eyes.looks else None
+            self.film.append((t, self.world.render_side(w, h), last))
+
+    def _look(self, t: float) -> None:
+        ctl = self.ctl
+        landed = ctl.strides[-2]
+        if ctl.stage != "walk" or ctl.target is None:
+            return
+        q = self.world.joint_angles_rad()
+        pitch = self.world.torso_pitch()[0]
+        leg = tuple(q[f"{landed.leg}_{j}"] for j in ("hip_pitch", "knee_pitch", "ankle_pitch"))
+        hip_x, hip_z = hip_estimate(self.world, ctl.odo.ankle[landed.leg], pitch, leg)
+        guess = ctl.target + self.cfg.band_centre_m + self.radius
+        look = self.eyes.look(t, hip_x, hip_z, pitch, guess)
+        landed.ball_found = look.found
+        if look.found:
+            self.misses = 0
+            ctl.target = look.ball_x_est_m - self.radius - self.cfg.band_centre_m
+            landed.est_distance_m = ctl.target + self.cfg.band_centre_m - ctl.odo.toe_x
+        elif look.expected_in_view:
+            self.misses += 1
+            if self.misses >= self.cfg.lost_after_misses:
+                self.lost = True
+                ctl.target = ctl.odo.toe_x  # stop safely at the next step
+
+    def close(self) -> None:
+        """Release the camera's renderer."""
+        if self.eyes is not None:
+            self.eyes.close()
+
+
 def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
-         slip_m: float, max_steps: int | None = None) -> WalkResult:
-    """Walk towards the ball (true centre ``ball_xy_m``; None: no ball, walk ``max_steps``)."""
+         slip_m: float, max_steps: int | None = None,
+         reference_bgr: np.ndarray | None = None) -> WalkResult:
+    """Walk towards the ball (true centre ``ball_xy_m``; None: no ball, walk ``max_steps``);
+    with ``reference_bgr`` (the ball's reference image) the live camera re-localizes it."""
     cfg = config.walk
     radius = config.vision.ball_radius_m
     t0 = time.perf_counter()
@@ -36,27 +96,43 @@ def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
         ctl = WalkController(world, ref, cfg, target, slip_m)
         ctl.ball_radius_m = radius
         ctl.max_steps = max_steps
+        watch = Watch(config, world, ctl,
+                      reference_bgr if cfg.relocalize and ball_xy_m is not None else None)
         ball0, torso0 = world.ball_position(), world.torso_pose()[0][0]
         touched = False
-        while ctl.tick():
-            touched = touched or world.ball_touched()
-        ball1 = world.ball_position()
-        moved = 0.0 if ball0 is None else float(np.linalg.norm(ball1[:2] - ball0[:2]))
-        gap = float("nan") if ball1 is None else float(
-            ball1[0] - radius - world.leading_toe_x())
-        rows = np.array(ctl.rows, dtype=float).reshape(-1, len(TICK_FIELDS))
-        result = WalkResult(
-            outcome="fell" if ctl.fall else "reached",
-            fall_reason=ctl.fall,
-            strides=ctl.strides if ctl.fall else ctl.strides[:-1],
-            ticks={name: rows[:, i] for i, name in enumerate(TICK_FIELDS)},
-            stop_gap_m=gap,
-            distance_walked_m=float(world.torso_pose()[0][0] - torso0),
-            ball_moved_m=moved,
-            ball_touched=touched,
-            end_speed_mps=world.torso_speed(),
-            sim_s=world.sim_time_s,
-            wall_s=time.perf_counter() - t0,
-            foot_m=(world.geometry.ankle_to_toe_m, world.geometry.ankle_to_heel_m),
-        )
+        try:
+            while ctl.tick():
+                touched = touched or world.ball_touched()
+                watch.after_tick()
+        finally:
+            watch.close()
+        result = _score(world, ctl, watch, radius, ball0, torso0, touched, t0)
     return result
+
+
+def _score(world, ctl, watch, radius, ball0, torso0, touched, t0) -> WalkResult:
+    """The walk's result from the world's truth and the controller's records."""
+    ball1 = world.ball_position()
+    moved = 0.0 if ball0 is None else float(np.linalg.norm(ball1[:2] - ball0[:2]))
+    gap = float("nan") if ball1 is None else float(ball1[0] - radius - world.leading_toe_x())
+    rows = np.array(ctl.rows, dtype=float).reshape(-1, len(TICK_FIELDS))
+    outcome = "fell" if ctl.fall else ("ball_lost" if watch.lost else "reached")
+    looks = [] if watch.eyes is None else [
+        {"t_s": k.t_s, "expected_in_view": k.expected_in_view, "found": k.found,
+         "ball_x_est_m": k.ball_x_est_m} for k in watch.eyes.looks]
+    return WalkResult(
+        outcome=outcome,
+        fall_reason=ctl.fall,
+        strides=ctl.strides if ctl.fall else ctl.strides[:-1],
+        ticks={name: rows[:, i] for i, name in enumerate(TICK_FIELDS)},
+        stop_gap_m=gap,
+        distance_walked_m=float(world.torso_pose()[0][0] - torso0),
+        ball_moved_m=moved,
+        ball_touched=touched,
+        end_speed_mps=world.torso_speed(),
+        sim_s=world.sim_time_s,
+        wall_s=time.perf_counter() - t0,
+        foot_m=(world.geometry.ankle_to_toe_m, world.geometry.ankle_to_heel_m),
+        looks=looks,
+        film=watch.film,
+    )

@@ -16,6 +16,7 @@ from openpyxl import Workbook
 from biped_cli.atomic import atomic_path, write_text
 from biped_cli.locomotion.records import TICK_FIELDS, WalkResult
 from biped_cli.outputs.plots import save_figure
+from biped_cli.outputs.walk_film import WALK_GIF, write_film
 
 WALK_XLSX, TICKS_CSV = "Walk.xlsx", "ticks.csv"
 PLOTS = ("walk_progress.png", "walk_joints.png", "walk_footprints.png")
@@ -128,8 +129,9 @@ def _rect(x, y, w, h, colour):
 
 
 def write_walk_outputs(folder: Path, result: WalkResult, label: dict, ball_xy, radius_m: float,
-                       foot_m: tuple[float, float], every: int) -> None:
+                       foot_m: tuple[float, float], every: int, fps: float = 5.0) -> None:
     """All of a walk's files into ``folder``."""
+    write_film(folder / WALK_GIF, result.film, label, fps)
     write_workbook(folder / WALK_XLSX, result, label)
     write_ticks(folder / TICKS_CSV, result, label, every)
     plot_progress(folder / PLOTS[0], result, label)

@@ -187,3 +187,14 @@ class WalkWorld(Simulator):
         """Magnitude of the torso's linear velocity (m/s)."""
         return float(np.linalg.norm(self._p.getBaseVelocity(self._robot)[0]))
 
+    def render_side(self, width: int, height: int, distance_m: float = 2.6) -> np.ndarray:
+        """An RGB frame (H, W, 3) of the robot from its right side (walking to the right),
+        following its torso."""
+        p = self._p
+        x = float(p.getBasePositionAndOrientation(self._robot)[0][0])
+        target = [x + 0.4, 0.0, 0.55]
+        view = p.computeViewMatrix([target[0], -distance_m, 0.75], target, [0, 0, 1])
+        proj = p.computeProjectionMatrixFOV(50.0, width / height, 0.05, 20.0)
+        rgba = p.getCameraImage(width, height, viewMatrix=view, projectionMatrix=proj,
+                                renderer=p.ER_TINY_RENDERER, shadow=0)[2]
+        return np.asarray(rgba, np.uint8).reshape(height, width, 4)[..., :3].copy()

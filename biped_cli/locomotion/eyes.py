@@ -1,0 +1,117 @@
+"""Watching the ball while walking (thesis 8.1 steps 1-2 and 8.3): the torso camera's live
+view, the detection pipeline, and where the robot believes its camera is.
+
+At every touchdown the torso camera's frame is rendered from where the camera really is (the
+scene's ball and ground, as ``sim.scene`` draws them for ``biped detect``) and searched for
+the ball. A found ball is localized through the depth buffer, but with the robot's *own*
+estimate of its camera pose: x from the odometry of the feet, height and pitch from the leg
+encoders and the IMU. So the re-localized ball carries the robot's own errors, not the
+simulator's truth. A ball that should be in view but is not found counts as a miss; close to
+the ball it leaves the view, and odometry alone carries the last steps.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from biped_cli.config import Config
+from biped_cli.locomotion import kinematics as kin
+from biped_cli.sim.scene import CameraPose, SceneRenderer, camera_matrices
+from biped_cli.sim.walkworld import WalkWorld
+from biped_cli.vision import features, localization
+
+
+@dataclass(frozen=True)
+class Look:
+    """One look at the ball from the live camera."""
+
+    t_s: float
+    expected_in_view: bool
+    found: bool
+    ball_x_est_m: float | None  # in the odometry frame (the start ankle at 0)
+    frame: np.ndarray  # RGB, for the film
+
+
+def _rot_y(angle: float) -> np.ndarray:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+class Eyes:
+    """The torso camera of one walk: renders, detects and localizes on request."""
+
+    def __init__(self, config: Config, world: WalkWorld, reference_bgr: np.ndarray) -> None:
+        w, h = config.walk.look_size_px
+        self.near_cfg = dataclasses.replace(config.vision, image_width=w, image_height=h)
+        self.far_cfg = config.vision  # full resolution for a far ball
+        self.far_beyond_m = config.walk.look_full_size_beyond_m
+        self.world = world
+        self.renderer = SceneRenderer(self.far_cfg).__enter__()
+        self.reference = {id(c): features.prepare_reference(reference_bgr, c)
+                          for c in (self.near_cfg, self.far_cfg)}
+        eye, fwd, up = world.camera_pose()
+        pitch = world.torso_pitch()[0]
+        # the camera relative to the hip (from the standing pose, in the torso's frame)
+        self._eye0 = np.asarray(eye) - self._hip_true()
+        self._fwd0, self._up0 = np.asarray(fwd), np.asarray(up)
+        self._pitch0 = pitch
+        self.looks: list[Look] = []
+
+    def close(self) -> None:
+        """Release the renderer's client."""
+        self.renderer.__exit__(None, None, None)
+
+    def _hip_true(self) -> np.ndarray:
+        pos = self.world.link_position("left_hip_yaw_link")
+        return np.array([pos[0], 0.0, pos[2]])
+
+    def _estimated_camera(self, hip_x: float, hip_z: float, pitch: float) -> CameraPose:
+        """Where the robot believes its camera is: the hip from odometry and leg FK, turned by
+        the IMU's pitch."""
+        r = _rot_y(pitch - self._pitch0)
+        eye = np.array([hip_x, 0.0, hip_z]) + r @ self._eye0
+        return CameraPose(tuple(eye.tolist()), tuple((r @ self._fwd0).tolist()),
+                          tuple((r @ self._up0).tolist()), "estimated")
+
+    def look(self, t_s: float, hip_x_est: float, hip_z_est: float, pitch: float,
+             ball_x_guess: float | None) -> Look:
+        """Render the live view, find the ball, localize it with the estimated camera."""
+        eye, fwd, up = self.world.camera_pose()
+        ball = self.world.ball_position()
+        far = ball_x_guess is None or ball_x_guess - hip_x_est > self.far_beyond_m
+        cfg = self.far_cfg if far else self.near_cfg
+        shot = self.renderer.render(
+            None if ball is None else (float(ball[0]), float(ball[1])),
+            eye=tuple(eye), target=tuple(np.add(eye, fwd)), up=tuple(up),
+            width=cfg.image_width, height=cfg.image_height)
+        est = self._estimated_camera(hip_x_est, hip_z_est, pitch)
+        view, proj = camera_matrices(cfg, est)
+        expected = False
+        if ball_x_guess is not None:
+            px = localization.project((ball_x_guess, 0.0, cfg.ball_radius_m), view, proj,
+                                      cfg.image_width, cfg.image_height)
+            margin = 0.1 * cfg.image_height
+            expected = px is not None and bool(margin <= px[0] <= cfg.image_width - margin
+                                           and margin <= px[1] <= cfg.image_height - margin)
+        det = features.detect(self.reference[id(cfg)], shot.bgr, cfg)
+        x_est = None
+        if det is not None:
+            world = localization.localize_ball(det.centre_px, det.radius_px, view, proj,
+                                               cfg.image_width, cfg.image_height,
+                                               cfg.ball_radius_m, shot.depth)
+            x_est = None if world is None else float(world[0])
+        out = Look(t_s, expected, det is not None and x_est is not None, x_est, shot.rgb)
+        self.looks.append(out)
+        return out
+
+
+def hip_estimate(world: WalkWorld, ankle_x_est: float, pitch: float, leg) -> tuple[float, float]:
+    """Hip x (odometry frame) and height (m) from a stance foot's estimated ankle, the leg's
+    encoders and the IMU pitch; the ankle's height above the ground comes from the model."""
+    g = world.geometry
+    hip_x = ankle_x_est - kin.ankle_x(g, pitch, leg)
+    return hip_x, g.foot_height_m + kin.ankle_below_hip(g, pitch, leg)
