@@ -90,6 +90,15 @@ def test_walk_reaches_the_ball_and_writes_its_folder(cli, tmp_path):
     assert info2["phase"] == "execution"
     again = [r[:2] + r[4:] for r in list(load_workbook(folder / "Walk.xlsx")["Strides"].values)[1:]]
     assert again == first
+    # the report's chapter-8 section reads the folder back: a verdict per thesis claim
+    from biped_cli.report.doc import Table
+    from biped_cli.report.walk import WALK_FIG, walk_blocks
+
+    (tmp_path / "rep").mkdir()
+    blocks = walk_blocks(tmp_path, tmp_path / "rep")
+    verdicts = next(b for b in blocks if isinstance(b, Table))
+    assert [row[2] for row in verdicts.rows] == ["holds", "holds", "holds"]
+    assert (tmp_path / "rep" / WALK_FIG).is_file()
 
 
 @pytest.mark.parametrize("ball", [("nan", "0"), ("0.1", "0")])

@@ -34,6 +34,7 @@ from biped_cli.errors import (
 from biped_cli.experiments.detection import load_reference
 from biped_cli.experiments.runfolder import ensure_writable, now, write_metadata
 from biped_cli.experiments.scenario import sight, with_scenario
+from biped_cli.locomotion import metrics
 from biped_cli.locomotion.curves import Reference, gait_reference
 from biped_cli.locomotion.gait import THESIS_GAIT, scaled
 from biped_cli.locomotion.trajectory import obtain_tables, table_curves
@@ -137,7 +138,8 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
     started, timings = now(), {}
     config, info = see(config, req, timings)
     w = config.walk
-    info.update(guide=w.guide, trajectory=w.trajectory, ball_xy_m=list(xy), phase="none")
+    info.update(guide=w.guide, trajectory=w.trajectory, ball_xy_m=list(xy), phase="none",
+                stop_band_m=list(w.stop_band_m))
     result = None
     if "outcome" not in info:
         say(f"ball seen at x={info['seen_ball_xy_m'][0]:.2f} y={info['seen_ball_xy_m'][1]:.2f}"
@@ -154,7 +156,7 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
         result = walk(config, ref, xy, info["seen_ball_xy_m"][0], slip,
                       reference_bgr=load_reference(config.vision))
         timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
-        info.update(_walk_info(result))
+        info.update(_walk_info(result), **metrics.summary(result, ref))
     folder = results / folder_name(config, xy)
     with atomic_dir(folder) as tmp:
         t0 = time.perf_counter()

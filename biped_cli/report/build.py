@@ -30,6 +30,7 @@ from biped_cli.report.tables import (
     table_913,
     write_workbook,
 )
+from biped_cli.report.walk import walk_blocks
 
 log = logging.getLogger(__name__)
 
@@ -146,6 +147,7 @@ def build_report(
         blocks.append(t913_table(t913, thesis_913))
     blocks += final_tables(finals)
     blocks += physics_blocks(rs)
+    blocks += walk_blocks(results, out)
     blocks += [Heading("Figures 9.13-9.30")] + fig_blocks
     blocks += forgetting_blocks(rs, study, fig_forget)
 

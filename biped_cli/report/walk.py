@@ -1,0 +1,117 @@
+"""Chapter 8 of the report: the walks to the ball, from saved ``biped walk`` run folders.
+
+The thesis claims (8.1 step 8, 10.1) that the biped walks to the ball using the learned
+trajectories, stops at it, and re-localizes the ball at regular intervals. Each claim gets a
+verdict from the measured walks, and the ablation sets the strides built from the tables
+beside the continuous thesis gait they quantise.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+from matplotlib.figure import Figure as MplFigure
+
+from biped_cli.outputs.plots import save_figure
+from biped_cli.report.doc import Block, Figure, Heading, Para, Table
+from biped_cli.report.fmt import fmt
+
+WALK_FIG = "fig_ch8_walk_gaps.png"
+MAX_RUN_JSON_BYTES = 1_000_000
+
+
+def load_walks(results: Path) -> list[dict]:
+    """The run.json of every complete walk folder under ``results`` (damaged ones skipped)."""
+    walks = []
+    for path in sorted(Path(results).glob("**/walk-*/run.json")):
+        if path.is_symlink() or path.stat().st_size > MAX_RUN_JSON_BYTES:
+            continue
+        try:
+            info = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            continue
+        if isinstance(info, dict) and info.get("outcome") and "trajectory" in info:
+            walks.append(info)
+    return walks
+
+
+def _row(kind: str, runs: list[dict], band) -> tuple[str, ...]:
+    walked = [r for r in runs if r.get("strides")]
+    gaps = np.array([r["stop_gap_m"] for r in walked if r["outcome"] == "reached"])
+    in_band = int(np.sum((gaps >= band[0]) & (gaps <= band[1])))
+    mean = lambda key: float(np.mean([r[key] for r in walked])) if walked else None  # noqa: E731
+    return (
+        kind, str(len(runs)), str(sum(r["outcome"] == "reached" for r in runs)),
+        str(sum(r.get("falls", 0) for r in runs)), f"{in_band}/{len(walked)}",
+        f"{fmt(gaps.mean()) if gaps.size else '–'} ± {fmt(gaps.std()) if gaps.size else '–'}",
+        fmt(mean("distance_walked_m")), fmt(mean("speed_mps")),
+        fmt(mean("tracking_rms_deg")), fmt(mean("reference_jerk_deg_s3")),
+    )
+
+
+def _figure(walks: list[dict], out: Path, band) -> Figure:
+    fig = MplFigure(figsize=(7.5, 4.0), layout="constrained")
+    ax = fig.add_subplot()
+    for kind, marker in (("tables", "o"), ("gait", "x")):
+        runs = [r for r in walks if r["trajectory"] == kind and r.get("strides")]
+        ax.plot([r["ball_xy_m"][0] for r in runs], [r["stop_gap_m"] for r in runs], marker,
+                label=f"{kind} ({len(runs)} walks)")
+    ax.axhspan(*band, color="green", alpha=0.12, label="stop band")
+    ax.set_xlabel("ball centre ahead of the robot (m)")
+    ax.set_ylabel("gap, leading toe to ball surface (m)")
+    ax.legend()
+    save_figure(fig, out / WALK_FIG)
+    return Figure(WALK_FIG, "Stop gap against the ball's distance, strides from the tables "
+                  "and the continuous gait (sagittal guide; the band is walk.stop_band_m).")
+
+
+def _verdicts(tables: list[dict], band) -> Table:
+    walked = [r for r in tables if r.get("strides")]
+    ok = [r for r in walked if r["outcome"] == "reached" and not r.get("falls")]
+    stops = [r for r in ok if band[0] <= r["stop_gap_m"] <= band[1]
+             and not r.get("ball_touched") and r.get("ball_moved_m", 0.0) < 1e-3]
+    looks = [k for r in walked for k in r.get("looks", [])]
+    found = sum(k["found"] for k in looks)
+    strides = sum(r["strides"] for r in walked)
+
+    def verdict(good: int, of: int) -> str:
+        return "holds" if of and good == of else ("partly" if good else "does not hold")
+
+    return Table(
+        ("thesis claim", "measured", "verdict"),
+        (("walks to the ball using the learned trajectories (8.1 step 8, 10.1)",
+          f"{len(ok)} of {len(walked)} walks on the tables' strides reached it, no fall",
+          verdict(len(ok), len(walked))),
+         ("stops at the ball (8.1 step 8)",
+          f"{len(stops)} of {len(walked)} stopped {band[0]}-{band[1]} m short, ball untouched",
+          verdict(len(stops), len(walked))),
+         ("re-localizes the ball at regular intervals (8.3)",
+          f"{len(looks)} looks in {strides} strides (one per touchdown), {found} found",
+          verdict(found, len(looks)) if looks else "not measured")),
+        "Verdicts from the walks on the tables' strides (sagittal guide).",
+    )
+
+
+def walk_blocks(results: Path, out: Path) -> list[Block]:
+    """The chapter-8 section, or nothing when there are no walks under ``results``."""
+    walks = [w for w in load_walks(results) if w.get("guide") == "sagittal"]
+    if not walks:
+        return []
+    band = tuple(walks[0].get("stop_band_m", (0.05, 0.30)))
+    tables = [w for w in walks if w["trajectory"] == "tables"]
+    header = ("trajectory", "walks", "reached", "falls", "gap in band", "gap (m)",
+              "distance (m)", "speed (m/s)", "tracking RMS (deg)", "reference jerk (deg/s³)")
+    rows = tuple(_row(k, [w for w in walks if w["trajectory"] == k], band)
+                 for k in ("tables", "gait") if any(w["trajectory"] == k for w in walks))
+    return [
+        Heading("Chapter 8: the walk to the ball"),
+        Para("Measured walks of `biped walk` on the sagittal guide (a labelled aid: it holds "
+             "roll, yaw and sideways motion). `tables`: strides built from the learned lookup "
+             "tables; `gait`: the continuous thesis gait they quantise (the ablation)."),
+        _verdicts(tables, band),
+        Table(header, rows, "Tables against the continuous gait: the tables' strides are the "
+              "gait quantised to the thesis grids, so what they add is measured here."),
+        _figure(walks, out, band),
+    ]
