@@ -157,7 +157,8 @@ def test_corrupt_store_is_refused_and_kept(cli, tmp_path):
     )
     assert code == 3 and "not a biped lookup store" in err
     assert store.read_bytes() == b"\x00garbage" * 64
-    assert not any(p.is_dir() for p in (tmp_path / "r").iterdir())
+    results = tmp_path / "r"
+    assert not results.exists() or not any(p.is_dir() for p in results.iterdir())
 
 
 def test_interrupt_leaves_no_partial_outputs(cli, tmp_path, monkeypatch):

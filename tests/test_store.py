@@ -90,3 +90,52 @@ def test_incomplete_table_is_refused(tmp_path):
     con.close()
     with pytest.raises(StoreError, match="incomplete"):
         LookupStore(p).find(KEY)
+
+
+def test_a_table_per_seed_and_the_requested_seed_first(tmp_path):
+    store = LookupStore(tmp_path / "s.sqlite")
+    store.save(KEY, 25, table(1.0), 1, "a")
+    store.save(KEY, 25, table(2.0), 2, "b")  # another seed no longer overwrites seed 1
+    meta, t = store.find(KEY, 25, seed=1)
+    assert meta["seed"] == 1 and meta["seed_matches"] and t.q[1, 1] == 3.0
+    meta, t = store.find(KEY, 25, seed=7)  # none of seed 7: the newest, and it says so
+    assert meta["seed"] == 2 and not meta["seed_matches"]
+    assert len(store.keys()) == 2
+
+
+def test_a_version_1_store_is_upgraded_in_place(tmp_path):
+    path = tmp_path / "v1.sqlite"
+    LookupStore(path).save(KEY, 25, table(1.0), 3, "a")
+    with sqlite3.connect(path) as con:  # rebuild it as version 1 had it: no seed in the key
+        con.execute("PRAGMA legacy_alter_table = ON")
+        con.execute("ALTER TABLE lookup_tables RENAME TO t")
+        con.execute("DROP INDEX lookup_key")
+        sql = con.execute("SELECT sql FROM sqlite_master WHERE name='t'").fetchone()[0]
+        con.execute(sql.replace("CREATE TABLE \"t\"", "CREATE TABLE lookup_tables")
+                    .replace("CREATE TABLE t", "CREATE TABLE lookup_tables")
+                    .replace("strides, seed)", "strides)"))
+        con.execute("INSERT INTO lookup_tables SELECT * FROM t")
+        con.execute("DROP TABLE t")
+        con.execute("PRAGMA user_version = 1")
+    meta, t = LookupStore(path).find(KEY, 25)
+    assert meta["seed"] == 3 and t.q[1, 1] == 3.0
+    LookupStore(path).save(KEY, 25, table(2.0), 4, "b")  # now keyed by seed
+    assert len(LookupStore(path).keys()) == 2
+    with sqlite3.connect(path) as con:
+        assert con.execute("PRAGMA user_version").fetchone()[0] == 2
+
+
+@pytest.mark.parametrize("sql, what", [
+    ("UPDATE lookup_states SET optimal_action = 5 WHERE state = 3", "optimal action"),
+    ("UPDATE lookup_states SET next_state = 40 WHERE state = 3", "next state"),
+    ("UPDATE lookup_states SET q_json = '[1.0]' WHERE state = 3", "Q of shape"),
+    ("UPDATE lookup_states SET q_json = '[1.0, \"x\"]' WHERE state = 3", "unreadable"),
+    ("DELETE FROM lookup_states WHERE state = 3", "incomplete"),
+])
+def test_a_damaged_table_is_refused_with_a_word_to_relearn(tmp_path, sql, what):
+    path = tmp_path / "s.sqlite"
+    LookupStore(path).save(KEY, 25, table(), 0, "a")
+    with sqlite3.connect(path) as con:
+        con.execute(sql)
+    with pytest.raises(StoreError, match=f"{what}.*relearn"):
+        LookupStore(path).find(KEY)

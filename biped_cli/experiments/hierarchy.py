@@ -79,6 +79,7 @@ def run_all(config: Config, req: RunRequest, progress: Progress | None = None) -
     for joint in config.joints:  # the per-joint checks, before anything runs
         check_request(config, req, joint)
     store = LookupStore(req.store)
+    store.check()  # a bad store is refused before the run, not after it
     tables = {}
     if req.phase == "execution":
         tables = {
@@ -107,9 +108,9 @@ def run_all(config: Config, req: RunRequest, progress: Progress | None = None) -
             parts=summaries,
         )
         write_metadata(tmp, config, req.command, info)
-        if req.phase == "learning":
-            for (leg, joint), table in learned.items():
-                store.save(store_key(config, joint, leg), req.strides, table, config.run.seed,
-                           f"{folder}/{leg}-{joint}")
+    if req.phase == "learning":  # after the folder landed: no table without its run folder
+        for (leg, joint), table in learned.items():
+            store.save(store_key(config, joint, leg), req.strides, table, config.run.seed,
+                       f"{folder}/{leg}-{joint}")
     first = parts[f"{leg_order(config)[0]}-{next(iter(config.joints))}"]
     return RunOutcome(folder, first, {"run_s": sum(t["run_s"] for t in timings.values())}, info)

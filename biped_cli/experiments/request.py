@@ -62,6 +62,7 @@ def run_info(config: Config, req: RunRequest, started: str, **specific) -> dict:
     """The run.json block every learning/execution run writes, plus its own keys."""
     info = {
         "status": "complete",
+        "seed": config.run.seed,
         "joint": req.joint,
         "phase": req.phase,
         "strides": req.strides,

@@ -116,6 +116,13 @@ def describe(seen: Sighting | None, outcomes) -> list[str]:
                 f"{p['min_iterations']}, max {p['max_iterations']}; goal at "
                 f"{p['goal_angle_deg']:.1f} deg"
             )
+        table = info.get("table")
+        if table:
+            lines.append(
+                f"followed the table learned with seed {table['seed']} ({table['strides']} "
+                "strides)" + ("" if table.get("seed_matches", True) else
+                              f"; none of seed {info['seed']}, so the newest")
+            )
         if "summary" in info:
             h = info["summary"]
             lines.append(

@@ -33,7 +33,8 @@ def store_key(config: Config, joint: str, leg: str | None = None) -> Key:
 
 def find_table(config: Config, req: RunRequest, joint: str, leg: str | None = None):
     """(metadata, table) an execution run follows; a StoreError naming `biped learn` if none."""
-    found = LookupStore(req.store).find(store_key(config, joint, leg), req.table_strides)
+    found = LookupStore(req.store).find(store_key(config, joint, leg), req.table_strides,
+                                        config.run.seed)
     if found is None:
         side = f" ({leg} leg)" if leg and leg != config.run.leg else ""
         raise StoreError(
@@ -100,6 +101,7 @@ def run_single(config: Config, req: RunRequest, progress: Progress | None = None
     """Run one phase for one joint and write its folder; the learning phase stores its table."""
     check_request(config, req)
     store = LookupStore(req.store)
+    store.check()  # a bad store is refused before the run, not after it
     found = find_table(config, req, req.joint) if req.phase == "execution" else None
     results = ensure_writable(req.results)
     started = now()
@@ -121,10 +123,8 @@ def run_single(config: Config, req: RunRequest, progress: Progress | None = None
             summary=headline(records),
         )
         write_metadata(tmp, config, req.command, info)
-        if req.phase == "learning":
-            store.save(
-                store_key(config, req.joint), req.strides, table, config.run.seed, str(folder)
-            )
+    if req.phase == "learning":  # after the folder landed: no table without its run folder
+        store.save(store_key(config, req.joint), req.strides, table, config.run.seed, str(folder))
     return RunOutcome(folder, records, timings, info)
 
 

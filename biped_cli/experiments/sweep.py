@@ -162,7 +162,10 @@ def _store_has(spec: RunSpec) -> bool:
     from biped_cli.experiments.single import store_key
     from biped_cli.learning.store import LookupStore
 
-    found = LookupStore(spec.store).find(store_key(spec.config, spec.joint), spec.strides)
+    found = LookupStore(spec.store).find(store_key(spec.config, spec.joint), spec.strides,
+                                        spec.config.run.seed)
+    if found is not None and not found[0]["seed_matches"]:
+        return False
     return found is not None
 
 

@@ -2,9 +2,11 @@
 
 The thesis keeps its lookup tables in Excel and reports that searching them slows execution as
 they grow. Here a table is one row of ``lookup_tables`` keyed by (scenario, joint, leg,
-fingerprint of the learning configuration, strides), with one indexed row per state in
-``lookup_states``. A learning run writes its table in one transaction; a file that is not such a
-database, or carries another schema version, is refused and left untouched.
+fingerprint of the learning configuration, strides, seed), with one indexed row per state in
+``lookup_states``. A learning run writes its table in one transaction, after its run folder has
+landed; a file that is not such a database, or carries a newer schema, is refused and left
+untouched (a version-1 store, keyed without the seed, is upgraded in place). A table is checked
+when it is read: one that is out of range or the wrong shape is refused, with a word to relearn.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ import numpy as np
 from biped_cli.errors import StoreError
 from biped_cli.learning.lookup import LookupTable
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2  # 2: the seed is part of a table's key
 _APP_ID = 0x42495044  # "BIPD": marks the file as a biped store
 
 _SCHEMA = """
@@ -31,7 +33,7 @@ CREATE TABLE lookup_tables (
     fingerprint TEXT NOT NULL, strides INTEGER NOT NULL,
     n_states INTEGER NOT NULL, n_actions INTEGER NOT NULL,
     seed INTEGER NOT NULL, run_dir TEXT NOT NULL, created TEXT NOT NULL,
-    UNIQUE (scenario, joint, leg, fingerprint, strides)
+    UNIQUE (scenario, joint, leg, fingerprint, strides, seed)
 );
 CREATE INDEX lookup_key ON lookup_tables (scenario, joint, leg, fingerprint, created);
 CREATE TABLE lookup_states (
@@ -93,6 +95,8 @@ class LookupStore:
                 f"{self.path} is an SQLite database but not a biped lookup store; "
                 "move it away or pass another --store"
             )
+        elif version == 1:
+            _upgrade_from_1(con)
         elif version != SCHEMA_VERSION:
             con.close()
             raise StoreError(
@@ -101,6 +105,12 @@ class LookupStore:
             )
         return con
 
+    def check(self) -> None:
+        """Refuse, before a run starts, a store file that is not ours or of a newer schema
+        (a missing store is fine: the first save creates it)."""
+        if self.path.exists():
+            self._connect(create=False).close()
+
     def save(self, key: Key, strides: int, table: LookupTable, seed: int, run_dir: str) -> None:
         """Insert or replace the table for ``key`` and ``strides`` in one transaction."""
         created = datetime.now(timezone.utc).isoformat(timespec="microseconds")
@@ -108,8 +118,8 @@ class LookupStore:
             with closing(self._connect(create=True)) as con, con:
                 con.execute(
                     "DELETE FROM lookup_tables WHERE scenario=? AND joint=? AND leg=? "
-                    "AND fingerprint=? AND strides=?",
-                    (key.scenario, key.joint, key.leg, key.fingerprint, strides),
+                    "AND fingerprint=? AND strides=? AND seed=?",
+                    (key.scenario, key.joint, key.leg, key.fingerprint, strides, seed),
                 )
                 cur = con.execute(
                     "INSERT INTO lookup_tables (scenario, joint, leg, fingerprint, strides, "
@@ -145,24 +155,28 @@ class LookupStore:
         except sqlite3.Error as exc:
             raise StoreError(f"cannot write lookup store {self.path}: {exc}") from None
 
-    def find(self, key: Key, strides: int | None = None) -> tuple[dict, LookupTable] | None:
-        """The table for ``key`` (learned with ``strides``, else the newest), or None."""
+    def find(self, key: Key, strides: int | None = None,
+             seed: int | None = None) -> tuple[dict, LookupTable] | None:
+        """The table for ``key``: learned with ``strides`` (else any), with ``seed`` when there
+        is one (else the newest); None when there is none. ``meta["seed"]`` says which."""
         if not self.path.exists():
             return None
         try:
             with closing(self._connect(create=False)) as con:
                 sql = (
-                    "SELECT id, strides, seed, run_dir, created, n_states FROM lookup_tables "
+                    "SELECT id, strides, seed, run_dir, created, n_states, n_actions "
+                    "FROM lookup_tables "
                     "WHERE scenario=? AND joint=? AND leg=? AND fingerprint=?"
                 )
                 args: list = [key.scenario, key.joint, key.leg, key.fingerprint]
                 if strides is not None:
                     sql += " AND strides=?"
                     args.append(strides)
-                row = con.execute(sql + " ORDER BY created DESC LIMIT 1", args).fetchone()
+                order = " ORDER BY (seed = ?) DESC, created DESC LIMIT 1"
+                row = con.execute(sql + order, [*args, -1 if seed is None else seed]).fetchone()
                 if row is None:
                     return None
-                tid, n_strides, seed, run_dir, created, n_states = row
+                tid, n_strides, found_seed, run_dir, created, n_states, n_actions = row
                 states = con.execute(
                     "SELECT state, angle_deg, q_json, optimal_action, next_state "
                     "FROM lookup_states WHERE table_id=? ORDER BY state",
@@ -172,21 +186,9 @@ class LookupStore:
             raise StoreError(
                 f"lookup store {self.path} is corrupt ({exc}); relearn into a new store"
             ) from None
-        if len(states) != n_states or [s[0] for s in states] != list(range(n_states)):
-            raise StoreError(f"lookup store {self.path} holds an incomplete table; relearn it")
-        try:
-            q = np.array([json.loads(s[2]) for s in states], dtype=float)
-        except (ValueError, TypeError):
-            raise StoreError(
-                f"lookup store {self.path} holds unreadable Q values; relearn it"
-            ) from None
-        table = LookupTable(
-            q=q,
-            optimal_action=tuple(int(s[3]) for s in states),
-            next_state=tuple(int(s[4]) for s in states),
-            angles_deg=tuple(float(s[1]) for s in states),
-        )
-        meta = {"strides": n_strides, "seed": seed, "run_dir": run_dir, "created": created}
+        table = _checked_table(states, n_states, n_actions, self.path)
+        meta = {"strides": n_strides, "seed": found_seed, "run_dir": run_dir, "created": created,
+                "seed_matches": seed is None or found_seed == seed}
         return meta, table
 
     def keys(self) -> list[dict]:
@@ -204,3 +206,48 @@ class LookupStore:
 
 def _has_tables(con: sqlite3.Connection) -> bool:
     return con.execute("SELECT count(*) FROM sqlite_master").fetchone()[0] > 0
+
+
+def _checked_table(states: list, n_states: int, n_actions: int, path: Path) -> LookupTable:
+    """A table read from the store, or a StoreError if any part is out of range."""
+    relearn = f"lookup store {path} holds a damaged table"
+    if not (1 <= n_states <= 100_000 and 1 <= n_actions <= 64):
+        raise StoreError(f"{relearn} (size {n_states} x {n_actions}); relearn it")
+    if len(states) != n_states or [s[0] for s in states] != list(range(n_states)):
+        raise StoreError(f"lookup store {path} holds an incomplete table; relearn it")
+    try:
+        rows = [json.loads(s[2]) for s in states]
+        if any(not isinstance(r, list) or len(r) != n_actions for r in rows):
+            raise StoreError(f"{relearn} (Q of shape other than {n_states} x {n_actions}); "
+                             "relearn it")
+        q = np.array(rows, dtype=float)
+        actions = [int(s[3]) for s in states]
+        nexts = [int(s[4]) for s in states]
+        angles = [float(s[1]) for s in states]
+    except (ValueError, TypeError):
+        raise StoreError(f"lookup store {path} holds unreadable values; relearn it") from None
+    if not np.all(np.isfinite(q)):
+        raise StoreError(f"{relearn} (Q values not finite); relearn it")
+    if any(not 0 <= a < n_actions for a in actions):
+        raise StoreError(f"{relearn} (an optimal action out of range); relearn it")
+    if any(not -1 <= n < n_states for n in nexts) or not np.all(np.isfinite(angles)):
+        raise StoreError(f"{relearn} (a next state out of range); relearn it")
+    return LookupTable(q=q, optimal_action=tuple(actions), next_state=tuple(nexts),
+                       angles_deg=tuple(angles))
+
+
+def _upgrade_from_1(con: sqlite3.Connection) -> None:
+    """Version 1 keyed tables without the seed: rebuild the table with the seed in its key."""
+    con.execute("PRAGMA foreign_keys = OFF")
+    con.execute("PRAGMA legacy_alter_table = ON")  # lookup_states keeps naming lookup_tables
+    with con:
+        con.execute("ALTER TABLE lookup_tables RENAME TO lookup_tables_v1")
+        con.execute("DROP INDEX IF EXISTS lookup_key")
+        for statement in _SCHEMA.split("CREATE TABLE lookup_states")[0].split(";"):
+            if statement.strip():
+                con.execute(statement)
+        con.execute("INSERT INTO lookup_tables SELECT * FROM lookup_tables_v1")
+        con.execute("DROP TABLE lookup_tables_v1")
+        con.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+    con.execute("PRAGMA legacy_alter_table = OFF")
+    con.execute("PRAGMA foreign_keys = ON")

@@ -140,7 +140,7 @@ def obtain_tables(config: Config, pattern: GaitPattern, store_path: Path,
                 if seg.holds:
                     continue
                 key = segment_key(config, seg, leg)
-                found = store.find(key, strides)
+                found = store.find(key, strides, config.run.seed)
                 if found is None:
                     task = segment_config(config, seg)
                     env = make_env(task, joint, leg=leg)
