@@ -25,7 +25,8 @@ def has_table(config: Config, req: RunRequest) -> bool:
     """Whether the store holds every table an execution run of ``req`` would follow."""
     store = LookupStore(req.store)
     if req.joint != ALL:
-        return store.find(store_key(config, req.joint), req.table_strides, config.run.seed) is not None
+        found = store.find(store_key(config, req.joint), req.table_strides, config.run.seed)
+        return found is not None
     return all(
         store.find(store_key(config, joint, leg), req.table_strides,
                    config.run.seed) is not None
