@@ -8,12 +8,24 @@ import typer
 
 from biped_cli.cli import runs, studies, walk  # noqa: F401  (they register their commands)
 from biped_cli.cli.app import app
-from biped_cli.errors import BipedError
+from biped_cli.errors import BipedError, OutputError
+
+
+def disk_fault(exc: OSError) -> str:
+    """One line for an OSError: what could not be done to which path, and why."""
+    path = exc.filename or "a file"
+    why = exc.strerror or type(exc).__name__
+    hint = {28: "free some disk space", 13: "check its permissions", 30: "it is read-only",
+            1: "check its permissions"}.get(exc.errno or 0, "check the path")
+    return f"cannot write or read {path}: {why}; {hint}; nothing half-written was kept"
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: every known failure is one line on stderr and a non-zero exit code."""
     args = list(sys.argv[1:] if argv is None else argv)
+    # Objects collected after a handled failure (openpyxl's write-only sheets once their file
+    # is closed) report "Exception ignored ..." at exit; the one-line message already says it.
+    sys.unraisablehook = lambda unraisable: None
     if argv is not None:
         sys.argv = ["biped", *args]
     try:
@@ -33,6 +45,12 @@ def main(argv: list[str] | None = None) -> int:
         code = exc.exit_code
     except typer.Exit as exc:
         code = exc.exit_code
+    except OSError as exc:  # a disk or permission fault anywhere: the path and the reason
+        print(f"biped: error: {disk_fault(exc)}", file=sys.stderr)
+        code = OutputError.exit_code
+    except MemoryError:
+        print("biped: error: out of memory; lower --strides or run.max_records", file=sys.stderr)
+        code = OutputError.exit_code
     if code == 130:  # typer turns Ctrl-C into an exit code of 130
         print("biped: interrupted; no partial outputs were kept", file=sys.stderr)
     if argv is None:
