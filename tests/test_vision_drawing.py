@@ -28,9 +28,8 @@ def detected():
 
 def test_draw_all_writes_the_four_figures(detected, tmp_path):
     reference, ref, frame, det = detected
-    files = drawing.draw_all(reference, frame, det, ref.keypoints[:ref.n_strongest],
-                             vision.strongest_points(frame, CFG), CFG.n_reference_points,
-                             CFG.n_scene_points, tmp_path)
+    files = drawing.draw_all(reference, frame, det, ref.keypoints, det.scene_keypoints,
+                             tmp_path)
     assert set(files) == {"reference_points", "scene_points", "matches", "detected"}
     for path in files.values():
         assert cv2.imread(str(path)) is not None
@@ -42,8 +41,7 @@ def test_draw_all_writes_the_four_figures(detected, tmp_path):
 
 def test_without_a_detection_only_the_point_figures_are_drawn(detected, tmp_path):
     reference, ref, frame, _ = detected
-    files = drawing.draw_all(reference, frame, None, ref.keypoints, np.zeros((0, 4)), 200, 400,
-                             tmp_path)
+    files = drawing.draw_all(reference, frame, None, ref.keypoints, np.zeros((0, 5)), tmp_path)
     assert set(files) == {"reference_points", "scene_points"}
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(p.name for p in files.values())
 
@@ -57,8 +55,12 @@ def test_detected_outline_is_drawn_where_the_ball_is(detected, tmp_path):
     assert any((p == drawing.YELLOW).all() for p in patch)
 
 
+def test_points_title_states_the_count_drawn():
+    assert drawing.points_title(472, "reference points") == "472 reference points"
+
+
 def test_strongest_points_keeps_at_most_n(detected):
     _, _, frame, _ = detected
     pts = vision.strongest_points(frame, CFG)
-    assert 0 < len(pts) <= CFG.n_scene_points
+    assert 0 < len(pts) <= CFG.frame_points
     assert (np.diff(pts[:, 3]) <= 0).all()  # strongest first

@@ -9,7 +9,20 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-DETECTORS = ("sift", "orb", "surf")
+# Every detector is one entry here: its OpenCV factory (under cv2), the keyword that limits
+# its points (None: no limit, the strongest are kept afterwards), its settings, its descriptor
+# norm and the typical size of its descriptor distances (for the threshold matching mode).
+DETECTORS: dict[str, dict[str, Any]] = {
+    "orb": {"factory": "ORB_create", "points_arg": "nfeatures", "norm": "hamming",
+            "descriptor_scale": 256.0,
+            "params": {"scaleFactor": 1.2, "nlevels": 6, "edgeThreshold": 15, "patchSize": 15,
+                       "fastThreshold": 12}},
+    "sift": {"factory": "SIFT_create", "points_arg": "nfeatures", "norm": "l2",
+             "descriptor_scale": 512.0, "params": {"contrastThreshold": 0.02,
+                                                   "edgeThreshold": 12}},
+    "surf": {"factory": "xfeatures2d.SURF_create", "points_arg": None, "norm": "l2",
+             "descriptor_scale": 1.0, "params": {"hessianThreshold": 100, "extended": False}},
+}
 MATCH_MODES = ("ratio", "threshold")
 TRANSFORMS = ("affine", "similarity")
 
@@ -41,8 +54,10 @@ class VisionConfig:
     distance_threshold: float = _f(0.45, "threshold mode: max descriptor distance, as a fraction "
                                    "of the descriptor's typical scale (SIFT 512, ORB 256 bits)",
                                    "measured")
-    transform: str = _f("affine", "model fitted to the matches: affine (6 dof) or similarity "
-                        "(4 dof)", "thesis App. D estimateGeometricTransform 'affine'")
+    transform: str = _f("similarity", "model fitted to the matches: similarity (4 dof: a "
+                        "sphere images as a circle) or affine (6 dof, as thesis App. D; it "
+                        "extrapolates badly from the one-sided matches of a ball cut by the "
+                        "frame edge)", "measured, docs/vision.md; thesis App. D used affine")
     reprojection_px: float = _f(3.0, "inlier distance in reference pixels", "measured")
     max_iterations: int = _f(1000, "MSAC samples drawn per region (thesis App. D: MSAC via "
                              "estimateGeometricTransform)", "measured")
@@ -58,15 +73,27 @@ class VisionConfig:
                                              "which reference features are extracted", "measured")
     region_target_px: int = _f(160, "candidate regions are resized so the object is this wide",
                                "measured")
-    region_max_candidates: int = _f(4, "most candidate regions examined per frame", "measured")
+    work_max_px: int = _f(640, "detection works on the frame scaled down so its longer side is "
+                          "at most this (px); results are in the frame's own pixels, and the "
+                          "time per frame is bounded whatever the photo's size", "measured")
+    frame_points: int = _f(1000, "strongest points of the whole (work-size) frame whose "
+                           "matches vote for ball centres and sizes", "measured")
+    vote_candidates: int = _f(4, "most ball candidates taken from the match votes (0: none)",
+                              "measured")
+    region_max_candidates: int = _f(4, "most high-contrast blob regions examined per frame, "
+                                    "after the vote candidates", "measured")
+    region_max_radius_px: float = _f(40.0, "candidates are described afresh, upscaled, only "
+                                     "when the ball's radius is under this (work px); larger "
+                                     "balls have points enough in the whole frame", "measured")
     region_min_px: int = _f(10, "smallest candidate region side in the frame (px)", "measured")
     region_contrast: float = _f(30.0, "local grey-level std that marks a textured candidate "
                                 "region", "measured")
-    full_frame_fallback: bool = _f(True, "also try the whole frame (thesis pipeline) when no "
-                                   "candidate region verifies", "thesis 6.4.1")
     refine_outline: bool = _f(True, "refine the centre on the ball's round outline near the "
                               "matched position (the ball may show another side than the "
                               "reference)", "measured")
+    trusted_ncc: float = _f(0.85, "the fitted centre is kept, not refined on the outline, when "
+                            "the warped reference correlates at least this well (the scene "
+                            "shows the reference's side)", "measured")
     outline_search: float = _f(0.8, "outline search window half-size, in ball radii",
                                "measured")
     ball_radius_m: float = _f(0.11, "soccer-ball radius (size 5 ball)", "FIFA size 5; digest §7")
@@ -97,8 +124,9 @@ class VisionConfig:
                                 f"{', '.join(allowed)}")
         positive = ("n_reference_points", "n_scene_points", "reprojection_px", "max_iterations",
                     "ball_radius_m", "image_width", "image_height", "region_target_px",
-                    "region_max_candidates", "region_min_px", "near_m", "scenario_grid_m",
-                    "reference_px", "knn_candidates", "distance_threshold", "outline_search")
+                    "region_min_px", "near_m", "scenario_grid_m",
+                    "reference_px", "knn_candidates", "distance_threshold", "outline_search",
+                    "frame_points", "region_max_radius_px")
         problems += [f"vision.{n} must be > 0, got {getattr(self, n)}" for n in positive
                      if not getattr(self, n) > 0]
         if not 0.0 < self.ratio_threshold <= 1.0:
@@ -106,6 +134,11 @@ class VisionConfig:
         if not 0.0 <= self.min_inlier_ratio <= 1.0:
             problems.append(f"vision.min_inlier_ratio must be in [0, 1], got "
                             f"{self.min_inlier_ratio}")
+        if self.work_max_px < 64:
+            problems.append(f"vision.work_max_px must be >= 64, got {self.work_max_px}")
+        if self.vote_candidates < 0 or self.region_max_candidates < 0:
+            problems.append("vision.vote_candidates and vision.region_max_candidates must be "
+                            ">= 0")
         if self.min_inliers < 3:
             problems.append(f"vision.min_inliers must be >= 3 (an affine needs 3), got "
                             f"{self.min_inliers}")

@@ -139,7 +139,8 @@ def _write_xlsx(path: Path, summary: dict) -> None:
     fmt = lambda seq: " ".join(f"{v:.3f}" for v in seq)  # noqa: E731
     if d is None:
         ws.append([summary["scene"], summary["detector"], summary["reference_keypoints"],
-                   None, None, None, None, None, None, None, None, summary["time_ms"]])
+                   summary["scene_keypoints"], None, None, None, None, None, None, None,
+                   summary["time_ms"]])
     else:
         world = loc.get("world_xyz_m")
         ws.append([summary["scene"], d["detector"], d["n_reference_keypoints"],
@@ -161,16 +162,13 @@ def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
     """Render (or read) a scene, detect and localize the ball, write figures, JSON and XLSX.
 
     Returns the summary written to detection.json. Raises NotFoundError (after writing the
-    outputs) when no ball is found, ConfigError for bad settings or images.
+    outputs) when no ball is found, ConfigError for bad settings or images (then out_dir is
+    not created).
     """
     problems = cfg.validate()
     if problems:
         raise ConfigError("; ".join(problems))
-    out_dir = Path(out_dir)
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise OutputError(f"cannot create {out_dir}: {exc.strerror or exc}") from None
+    out_dir = Path(out_dir)  # created only once there is something to write into it
     reference_img = load_reference(cfg, reference_path)
     reference = vision.prepare_reference(reference_img, cfg)
     camera = resolve_camera(cfg, camera_params)
@@ -199,9 +197,13 @@ def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
     else:
         loc = _localize(cfg, det, shot, view, proj, width, height)
     world = None if loc is None else loc["world_xyz_m"]
+    scene_points = vision.strongest_points(scene_img, cfg) if det is None else \
+        det.scene_keypoints
     summary = {
         "scene": scene_name, "found": det is not None, "detector": cfg.detector,
         "reference_keypoints": len(reference.keypoints),
+        "scene_keypoints": len(scene_points),
+        "scene_keypoints_are": _scene_points_what(det),
         "camera": asdict(camera), "image_size_px": [width, height],
         "time_ms": None if det is None else det.time_ms,
         "detection": None if det is None else _detection_dict(det),
@@ -210,7 +212,7 @@ def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
     }
     if shot is not None:
         summary["ground_truth"] = _ground_truth(cfg, shot, det, world)
-    _write_outputs(out_dir, cfg, reference, reference_img, scene_img, det, summary)
+    _write_outputs(out_dir, reference, reference_img, scene_img, det, scene_points, summary)
     if det is None:
         raise NotFoundError(f"no ball found in the scene; figures and detection.json are in "
                             f"{out_dir}")
@@ -220,19 +222,27 @@ def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
 def _detection_dict(det: vision.Detection) -> dict:
     keep = ("detector", "n_reference_keypoints", "n_scene_keypoints", "n_matches", "n_inliers",
             "affine", "polygon_px", "bottom_left_px", "centre_px", "radius_px", "ncc",
-            "region_px", "time_ms")
+            "region_px", "search", "work_scale", "time_ms")
     return {k: getattr(det, k) for k in keep}
 
 
-def _write_outputs(out_dir, cfg, reference, reference_img, scene_img, det, summary) -> None:
+def _scene_points_what(det) -> str:
+    """What the scene points in the console, detection.json and Fig 9.9 are."""
+    if det is None or det.search.endswith("whole-frame points"):
+        return "scene points (whole frame)"
+    return "scene points (candidate region)"
+
+
+def _write_outputs(out_dir, reference, reference_img, scene_img, det, scene_points,
+                   summary) -> None:
     ok, buf = cv2.imencode(".png", scene_img)
     try:
+        out_dir.mkdir(parents=True, exist_ok=True)
         with atomic_path(out_dir / "scene.png") as tmp:
             tmp.write_bytes(buf.tobytes())
-        drawing.draw_all(reference_img, scene_img, det,
-                         reference.keypoints[:reference.n_strongest],
-                         vision.strongest_points(scene_img, cfg), cfg.n_reference_points,
-                         cfg.n_scene_points, out_dir)
+        drawing.draw_all(reference_img, scene_img, det, reference.keypoints, scene_points,
+                         out_dir, f"reference points ({len(reference.scales)} scales)",
+                         summary["scene_keypoints_are"])
         write_text(out_dir / "detection.json", json.dumps(summary, indent=2) + "\n")
     except OSError as exc:
         raise OutputError(f"cannot write into {out_dir}: {exc.strerror or exc}") from None

@@ -58,22 +58,27 @@ def _write(path: Path, image: np.ndarray) -> Path:
     return path
 
 
-def _points(image: np.ndarray, keypoints: np.ndarray, n: int) -> np.ndarray:
-    """Gray image with the n strongest keypoints ([x, y, size, response]) as circles."""
+def _points(image: np.ndarray, keypoints: np.ndarray) -> np.ndarray:
+    """Gray image with every keypoint ([x, y, size, ...]) as a circle."""
     out = _gray3(image)
-    kp = keypoints[np.argsort(-keypoints[:, 3])[:n]] if len(keypoints) else keypoints
-    for x, y, size, _ in kp:
+    for x, y, size in keypoints[:, :3]:
         r = max(2, int(round(size / 2)))
         cv2.circle(out, (int(round(x)), int(round(y))), r, GREEN, 1, cv2.LINE_AA)
         cv2.drawMarker(out, (int(round(x)), int(round(y))), RED, cv2.MARKER_CROSS, 4, 1)
     return out
 
 
-def draw_strongest_points(image: np.ndarray, keypoints: np.ndarray, n: int, path: Path,
-                          what: str) -> Path:
-    """Figs 9.8 / 9.9: the colour image, its gray version and its n strongest points."""
+def points_title(n: int, what: str) -> str:
+    """The title of a points figure, e.g. '472 reference points (3 scales)': the count the
+    console and detection.json give too."""
+    return f"{n} {what}"
+
+
+def draw_strongest_points(image: np.ndarray, keypoints: np.ndarray, path: Path, what: str,
+                          points_what: str) -> Path:
+    """Figs 9.8 / 9.9: the colour image, its gray version and every keypoint given."""
     panels = [_titled(_bgr(image), f"{what} (colour)"), _titled(_gray3(image), f"{what} (gray)"),
-              _titled(_points(image, keypoints, n), f"{min(n, len(keypoints))} strongest points")]
+              _titled(_points(image, keypoints), points_title(len(keypoints), points_what))]
     return _write(path, _row(panels))
 
 
@@ -124,17 +129,20 @@ def draw_detected(scene: np.ndarray, detection, path: Path) -> Path:
 
 
 def draw_all(reference: np.ndarray, scene: np.ndarray, detection,
-             reference_keypoints: np.ndarray, scene_keypoints: np.ndarray,
-             n_reference_points: int, n_scene_points: int, out_dir: Path) -> dict[str, Path]:
-    """Write every figure into out_dir; the match figures only when there is a detection."""
+             reference_keypoints: np.ndarray, scene_keypoints: np.ndarray, out_dir: Path,
+             reference_what: str = "reference points", scene_what: str = "scene points"
+             ) -> dict[str, Path]:
+    """Write every figure into out_dir; the match figures only when there is a detection.
+
+    The point figures show exactly the points given, titled with their count.
+    """
     out_dir = Path(out_dir)
     files = {
         "reference_points": draw_strongest_points(
-            reference, reference_keypoints, n_reference_points,
-            out_dir / "fig9_8_reference_points.png", "reference"),
+            reference, reference_keypoints, out_dir / "fig9_8_reference_points.png",
+            "reference", reference_what),
         "scene_points": draw_strongest_points(
-            scene, scene_keypoints, n_scene_points, out_dir / "fig9_9_scene_points.png",
-            "scene"),
+            scene, scene_keypoints, out_dir / "fig9_9_scene_points.png", "scene", scene_what),
     }
     if detection is not None:
         files["matches"] = draw_matches(reference, scene, detection,

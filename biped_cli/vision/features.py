@@ -1,22 +1,23 @@
 """Find the soccer ball in a camera frame by feature matching (thesis 6.4.1, 9.2).
 
 The thesis pipeline — strongest points in reference and scene, descriptors, putative matches,
-a robust affine fit, the reference outline mapped into the scene — runs here on regions of the
-frame rather than only on the whole frame, because a far ball is a few dozen pixels wide:
+a robust affine fit, the reference outline mapped into the scene — runs here as:
 
-1. The reference is described at several scales (a small pyramid), so its features exist at
-   the sizes a far ball shows.
-2. Candidate regions are the compact high-contrast blobs of the frame (a black-and-white ball on
-   grass); each is cut out and resized so the ball is ``region_target_px`` wide, which gives the
-   detector enough pixels on a 30 px ball and keeps the work per frame small.
-3. Matches keep the ``knn_candidates`` nearest scene points per reference point, since a ball
-   repeats its panels and the nearest descriptor is often a twin panel.
-4. A fitted transform is only accepted after verification: enough inliers, a near-round mapping
-   (a sphere looks round from anywhere), and the reference warped into the scene must correlate
-   with what is there. Otherwise the answer is None, never a guess.
-5. If no region verifies, the whole frame is tried as the thesis does (``full_frame_fallback``).
-6. The centre is refined on the ball's round outline (``biped_cli.vision.silhouette``), since the
+1. The frame is scaled down to at most ``work_max_px`` on its longer side (a bounded time for
+   a photo of any size); everything below is in those work pixels until the answer is scaled
+   back.
+2. The reference is described once at several scales (``biped_cli.vision.reference``).
+3. The whole frame's ``frame_points`` strongest points are matched to the reference, and the
+   matches vote for ball centres and sizes (``biped_cli.vision.candidates``). At each vote
+   peak, strongest first, the transform is fitted on the peak's own matches and verified
+   (``biped_cli.vision.matching``); failing that, the peak's region is described afresh,
+   resized so the ball is ``region_target_px`` wide, and verified.
+4. Then the high-contrast blobs are searched the same way (small far balls that the whole
+   frame's points miss).
+5. The centre is refined on the ball's round outline (``biped_cli.vision.silhouette``), since the
    reference shows one side of the ball and the scene may show another.
+
+The first candidate that verifies is the answer; if none does, the answer is None.
 """
 
 from __future__ import annotations
@@ -29,123 +30,14 @@ import numpy as np
 
 from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError
-from biped_cli.vision.msac import fit_transform
+from biped_cli.vision.candidates import contrast_blobs, vote_candidates
+from biped_cli.vision.detectors import available_detectors, features, make_detector
+from biped_cli.vision.matching import match, search_region, verify
+from biped_cli.vision.reference import Reference, as_bgr, prepare_reference
 from biped_cli.vision.silhouette import refine_centre
 
-_DESCRIPTOR_SCALE = {"sift": 512.0, "surf": 1.0, "orb": 256.0}
-
-
-def available_detectors() -> tuple[str, ...]:
-    """Detector names this OpenCV build supports."""
-    names = ["sift", "orb"]
-    if hasattr(cv2, "xfeatures2d") and hasattr(cv2.xfeatures2d, "SURF_create"):
-        names.insert(0, "surf")
-    return tuple(names)
-
-
-def make_detector(name: str, n_points: int):
-    """An OpenCV Feature2D keeping about the n_points strongest points (cf. find_obj.py)."""
-    if name == "sift":
-        return cv2.SIFT_create(nfeatures=n_points, contrastThreshold=0.02, edgeThreshold=12)
-    if name == "orb":
-        return cv2.ORB_create(nfeatures=n_points, scaleFactor=1.2, nlevels=6, edgeThreshold=15,
-                              patchSize=15, fastThreshold=12)
-    if name == "surf":
-        if "surf" not in available_detectors():
-            raise ConfigError("detector 'surf' needs OpenCV's non-free contrib build "
-                              "(cv2.xfeatures2d.SURF_create), absent here; use sift or orb")
-        return cv2.xfeatures2d.SURF_create(hessianThreshold=100, extended=False)
-    raise ConfigError(f"unknown detector {name!r}; use one of {', '.join(available_detectors())}")
-
-
-def _norm(name: str) -> int:
-    return cv2.NORM_HAMMING if name == "orb" else cv2.NORM_L2
-
-
-def _features(detector, gray: np.ndarray, n_points: int, mask=None):
-    """Keypoints as an (N, 4) array [x, y, size, response] and their descriptors."""
-    kps, desc = detector.detectAndCompute(gray, mask)
-    if desc is None or not kps:
-        return np.zeros((0, 4), np.float32), None
-    order = np.argsort([-k.response for k in kps])[:n_points]  # SURF has no point limit
-    pts = np.array([[kps[i].pt[0], kps[i].pt[1], kps[i].size, kps[i].response] for i in order],
-                   np.float32)
-    return pts, desc[order]
-
-
-@dataclass(frozen=True)
-class Reference:
-    """A reference image described once: features over a small pyramid, in reference px."""
-
-    detector: str
-    gray: np.ndarray
-    mask: np.ndarray  # uint8, 255 on the object
-    keypoints: np.ndarray  # (N, 4) [x, y, size, response], original reference pixels
-    descriptors: np.ndarray
-    n_strongest: int  # points at scale 1 (the thesis's "200 strongest")
-
-    @property
-    def polygon(self) -> np.ndarray:
-        """The reference outline (4 corners, px) that is mapped into the scene."""
-        h, w = self.gray.shape
-        return np.array([[0, 0], [w - 1, 0], [w - 1, h - 1], [0, h - 1]], np.float64)
-
-    @property
-    def centre(self) -> np.ndarray:
-        """Centre of the object in reference pixels (the ball fills the image)."""
-        h, w = self.gray.shape
-        return np.array([(w - 1) / 2.0, (h - 1) / 2.0])
-
-
-def _as_bgr(image, what: str) -> np.ndarray:
-    if image is None or not isinstance(image, np.ndarray) or image.size == 0:
-        raise ConfigError(f"{what} image is missing or empty")
-    if image.ndim == 2:
-        return cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
-    if image.ndim != 3 or image.shape[2] not in (3, 4) or min(image.shape[:2]) < 16:
-        raise ConfigError(f"{what} image has shape {image.shape}; need a colour image >= 16 px")
-    return image
-
-
-def prepare_reference(reference_bgr: np.ndarray, cfg: VisionConfig) -> Reference:
-    """Describe the reference image (BGR or BGRA; alpha marks the object) at cfg's scales."""
-    img = _as_bgr(reference_bgr, "reference")
-    if img.shape[2] == 4:
-        mask = np.where(img[..., 3] > 127, 255, 0).astype(np.uint8)
-        img = img[..., :3]
-    else:
-        mask = np.full(img.shape[:2], 255, np.uint8)
-    gray = cv2.cvtColor(np.ascontiguousarray(img), cv2.COLOR_BGR2GRAY)
-    if float(gray[mask > 0].std()) < 8.0:
-        raise ConfigError("reference image has no usable texture (nearly uniform grey)")
-    det = make_detector(cfg.detector, cfg.n_reference_points)
-    all_pts, all_desc, n_first = [], [], 0
-    for s in cfg.reference_scales:
-        g = gray if s == 1.0 else cv2.resize(gray, None, fx=s, fy=s, interpolation=cv2.INTER_AREA)
-        m = mask if s == 1.0 else cv2.resize(mask, (g.shape[1], g.shape[0]),
-                                             interpolation=cv2.INTER_NEAREST)
-        m = cv2.erode(m, np.ones((3, 3), np.uint8))  # no points on the outline itself
-        pts, desc = _features(det, g, cfg.n_reference_points, m)
-        if desc is None:
-            continue
-        pts[:, :3] /= s
-        all_pts.append(pts)
-        all_desc.append(desc)
-        n_first = n_first or len(pts)
-    if not all_pts or sum(len(p) for p in all_pts) < cfg.min_inliers:
-        raise ConfigError(f"reference image has too few feature points for {cfg.detector}; "
-                          "use a sharper, textured picture of the ball")
-    return Reference(cfg.detector, gray, mask, np.concatenate(all_pts),
-                     np.concatenate(all_desc), n_first)
-
-
-def strongest_points(image_bgr: np.ndarray, cfg: VisionConfig) -> np.ndarray:
-    """The n_scene_points strongest points of a whole image, (N, 4) [x, y, size, response]
-    (what the thesis's Fig 9.9 shows)."""
-    img = _as_bgr(image_bgr, "scene")[..., :3]
-    gray = cv2.cvtColor(np.ascontiguousarray(img), cv2.COLOR_BGR2GRAY)
-    return _features(make_detector(cfg.detector, cfg.n_scene_points), gray,
-                     cfg.n_scene_points)[0]
+__all__ = ["Detection", "Reference", "available_detectors", "detect", "make_detector",
+           "prepare_reference", "strongest_points", "work_image"]
 
 
 @dataclass(frozen=True)
@@ -153,8 +45,8 @@ class Detection:
     """A verified detection: the counts, the transform and where the ball is in the frame."""
 
     detector: str
-    n_reference_keypoints: int
-    n_scene_keypoints: int
+    n_reference_keypoints: int  # every reference point, all pyramid scales
+    n_scene_keypoints: int  # the scene points the detection was fitted on (see search)
     n_matches: int
     n_inliers: int
     affine: tuple[tuple[float, float, float], tuple[float, float, float]]  # ref px -> scene px
@@ -164,108 +56,70 @@ class Detection:
     centre_px: tuple[float, float]
     radius_px: float
     ncc: float
-    region_px: tuple[int, int, int, int]  # x, y, w, h of the frame region that was searched
+    region_px: tuple[int, int, int, int]  # x, y, w, h of the frame region of the ball
+    search: str  # which candidate verified, and on which points (see _search)
+    work_scale: float  # work pixels per frame pixel
     time_ms: float
-    reference_keypoints: np.ndarray  # (N, 4) reference px
-    scene_keypoints: np.ndarray  # (M, 4) scene px
+    reference_keypoints: np.ndarray  # (N, 5) reference px
+    scene_keypoints: np.ndarray  # (M, 5) scene px
     matches: np.ndarray  # (K, 2) int: reference index, scene index
     inliers: np.ndarray  # (K,) bool
 
 
-def _match(ref: Reference, desc: np.ndarray, cfg: VisionConfig) -> np.ndarray:
-    """Putative matches (K, 2) [reference index, scene index] by ratio or threshold test."""
-    k = cfg.knn_candidates + (1 if cfg.match_mode == "ratio" else 0)
-    k = min(k, len(desc))
-    if k == 0:
-        return np.zeros((0, 2), int)
-    knn = cv2.BFMatcher(_norm(ref.detector)).knnMatch(ref.descriptors, desc, k=k)
-    limit = cfg.distance_threshold * _DESCRIPTOR_SCALE[ref.detector]
-    cands = []  # (distance, reference index, scene index)
-    for cand in knn:
-        if cfg.match_mode == "ratio":
-            if len(cand) < 2:
-                continue
-            last = cand[-1].distance
-            cands += [(m.distance, m.queryIdx, m.trainIdx) for m in cand[:-1]
-                      if m.distance < cfg.ratio_threshold * last]
-        else:
-            cands += [(m.distance, m.queryIdx, m.trainIdx) for m in cand if m.distance < limit]
-    pairs = sorted({(r, q) for _, r, q in cands})
-    return np.array(pairs, int).reshape(-1, 2)
+def work_image(scene_bgr: np.ndarray, cfg: VisionConfig) -> tuple[np.ndarray, float]:
+    """The grey frame scaled so its longer side is at most work_max_px, and that scale."""
+    scene = as_bgr(scene_bgr, "scene")[..., :3]
+    f = min(1.0, cfg.work_max_px / max(scene.shape[:2]))
+    if f < 1.0:  # shrink first: cheaper than converting a large photo to grey
+        scene = cv2.resize(scene, None, fx=f, fy=f, interpolation=cv2.INTER_AREA)
+    return cv2.cvtColor(np.ascontiguousarray(scene), cv2.COLOR_BGR2GRAY), f
 
 
-def _ncc(ref: Reference, a: np.ndarray, gray: np.ndarray) -> float:
-    """Correlation between the reference warped by a and the image, inside the object."""
+def strongest_points(image_bgr: np.ndarray, cfg: VisionConfig) -> np.ndarray:
+    """The whole frame's frame_points strongest points, (N, 5) in frame px: the points the
+    match votes start from."""
+    gray, f = work_image(image_bgr, cfg)
+    pts = features(make_detector(cfg.detector, cfg.frame_points), gray, cfg.frame_points)[0]
+    pts[:, :3] /= f
+    return pts
+
+
+def _search(ref: Reference, gray: np.ndarray, cfg: VisionConfig):
+    """The first verified candidate in the work frame: (result dict, box, how) or None."""
+    pts, desc = features(make_detector(cfg.detector, cfg.frame_points), gray, cfg.frame_points)
+    pairs = match(ref, desc, cfg) if desc is not None else np.zeros((0, 2), int)
+    region_det = make_detector(cfg.detector, cfg.n_scene_points)
     h, w = gray.shape
-    warped = cv2.warpAffine(ref.gray, a, (w, h), flags=cv2.INTER_LINEAR)
-    m = cv2.warpAffine(ref.mask, a, (w, h), flags=cv2.INTER_NEAREST) > 127
-    m = cv2.erode(m.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
-    if m.sum() < 30:
-        return -1.0
-    x, y = warped[m].astype(np.float64), gray[m].astype(np.float64)
-    x, y = x - x.mean(), y - y.mean()
-    den = np.sqrt((x * x).sum() * (y * y).sum())
-    return float((x * y).sum() / den) if den > 0 else -1.0
+    small = 2.6 * cfg.region_max_radius_px  # widest region worth describing afresh
+    tried = []
+    for cand in vote_candidates(ref, pts, pairs, gray.shape, cfg):
+        r = cand.radius_px
+        box = _clip(cand.box, w, h)
+        found = verify(ref, pts, cand.pairs, gray, cfg, (1.2 * r, 3.4 * r))
+        if found is not None:
+            return found, box, "vote peak, whole-frame points"
+        if max(box[2:]) <= small:
+            found = search_region(ref, region_det, gray, box, cfg)
+            if found is not None:
+                return found, box, "vote peak, region described afresh"
+            tried.append(cand)
+    for box in contrast_blobs(gray, cfg):
+        x, y, bw, bh = box
+        centre = np.array([x + bw / 2.0, y + bh / 2.0])
+        if max(bw, bh) > small or any(
+                np.hypot(*(centre - c.centre_px)) < 0.5 * c.radius_px
+                and 0.5 < max(bw, bh) / (2.6 * c.radius_px) < 2.0 for c in tried):
+            continue  # too big to need it, or searched already as a vote candidate
+        found = search_region(ref, region_det, gray, box, cfg)
+        if found is not None:
+            return found, box, "contrast blob, region described afresh"
+    return None
 
 
-def _try_region(ref, det, gray, box, cfg, whole_frame=False):
-    """Search one region (x, y, w, h) of the grey frame; a verified result dict or None."""
-    x, y, w, h = box
-    scale = 1.0 if whole_frame else float(np.clip(cfg.region_target_px / max(w, h), 0.5, 6.0))
-    crop = gray[y:y + h, x:x + w]
-    interp = cv2.INTER_CUBIC if scale > 1 else cv2.INTER_AREA
-    crop = cv2.resize(crop, None, fx=scale, fy=scale, interpolation=interp)
-    pts, desc = _features(det, crop, cfg.n_scene_points)
-    if desc is None or len(pts) < cfg.min_inliers:
-        return None
-    pairs = _match(ref, desc, cfg)
-    if len(pairs) < cfg.min_inliers:
-        return None
-    # A region was cut around one blob, so the ball must roughly fill it.
-    side = max(crop.shape)
-    size_range = (8.0, 2.0 * side) if whole_frame else (0.3 * side, 1.6 * side)
-    a, inl = fit_transform(ref.keypoints[pairs[:, 0], :2], pts[pairs[:, 1], :2], cfg,
-                           size_range, max(ref.gray.shape), np.random.default_rng(cfg.seed))
-    if a is None:
-        return None
-    n_inl = len(np.unique(pairs[inl, 1]))  # distinct scene points: pyramid copies count once
-    if n_inl < cfg.min_inliers or n_inl < cfg.min_inlier_ratio * len(np.unique(pairs[:, 1])):
-        return None
-    ncc = _ncc(ref, a, crop)
-    if ncc < cfg.min_ncc:
-        return None
-    # Back to frame pixels: undo the resize, then the crop offset.
-    full = a / scale
-    full[:, 2] += (x, y)
-    pts = pts.copy()
-    pts[:, :2] = pts[:, :2] / scale + (x, y)
-    pts[:, 2] /= scale
-    return dict(affine=full, pts=pts, pairs=pairs, inliers=inl, n_inliers=n_inl, ncc=ncc,
-                box=box)
-
-
-def candidate_regions(gray: np.ndarray, cfg: VisionConfig) -> list[tuple[int, int, int, int]]:
-    """Compact high-contrast blobs of the frame, largest first, as square boxes (x, y, w, h)."""
-    small = cv2.pyrDown(gray).astype(np.float32)  # half size: blobs only, 4x less work
-    mean = cv2.blur(small, (5, 5))
-    var = cv2.blur(small * small, (5, 5)) - mean * mean
-    mask = (var > cfg.region_contrast ** 2).astype(np.uint8)
-    # Close the flat insides of the panels so that one ball makes one blob.
-    mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, np.ones((7, 7), np.uint8))
-    _, _, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
-    H, W = gray.shape
-    boxes = []
-    for x, y, w, h, area in stats[1:] * (2, 2, 2, 2, 4):
-        # A ball makes a compact, roundish blob (at most half of it cut off by the border).
-        if (max(w, h) < cfg.region_min_px or area < 0.2 * w * h or max(w, h) > 0.8 * H
-                or max(w, h) > 2.2 * min(w, h)):
-            continue
-        side = int(max(w, h) * 1.3) + 4
-        cx, cy = x + w / 2.0, y + h / 2.0
-        x0, y0 = int(max(0, cx - side / 2)), int(max(0, cy - side / 2))
-        boxes.append((area, (x0, y0, min(side, W - x0), min(side, H - y0))))
-    boxes.sort(key=lambda b: -b[0])
-    return [b for _, b in boxes[:cfg.region_max_candidates]]
+def _clip(box, w: int, h: int) -> tuple[int, int, int, int]:
+    x, y, bw, bh = box
+    x0, y0 = max(0, x), max(0, y)
+    return x0, y0, max(1, min(x + bw, w) - x0), max(1, min(y + bh, h) - y0)
 
 
 def detect(reference, scene_bgr: np.ndarray, cfg: VisionConfig) -> Detection | None:
@@ -278,48 +132,46 @@ def detect(reference, scene_bgr: np.ndarray, cfg: VisionConfig) -> Detection | N
     ref = reference if isinstance(reference, Reference) else prepare_reference(reference, cfg)
     if ref.detector != cfg.detector:
         raise ConfigError(f"reference was described with {ref.detector}, not {cfg.detector}")
-    scene = _as_bgr(scene_bgr, "scene")[..., :3]
-    gray = cv2.cvtColor(np.ascontiguousarray(scene), cv2.COLOR_BGR2GRAY)
+    gray, f = work_image(scene_bgr, cfg)
     if float(cv2.meanStdDev(gray)[1][0, 0]) < 2.0:
         raise ConfigError("scene image has no usable texture (nearly uniform)")
-    det = make_detector(cfg.detector, cfg.n_scene_points)
-    boxes = candidate_regions(gray, cfg)
-    if cfg.full_frame_fallback:
-        boxes.append((0, 0, gray.shape[1], gray.shape[0]))
-    found = None
-    for box in boxes:
-        whole = box == (0, 0, gray.shape[1], gray.shape[0])
-        found = _try_region(ref, det, gray, box, cfg, whole_frame=whole)
-        if found is not None:
-            break
-    if found is None:
+    result = _search(ref, gray, cfg)
+    if result is None:
         return None
+    found, box, how = result
     a = found["affine"]
     apply = lambda p: (np.c_[p, np.ones(len(p))] @ a.T)  # noqa: E731
-    poly = apply(ref.polygon)
-    centre = apply(ref.centre[None])[0]
+    poly, centre = apply(ref.polygon), apply(ref.centre[None])[0]
     # Off the reference's side, the matched panels are foreshortened in the reference or in
     # the scene, so the true radius lies between the transform's two scale factors.
     sv = np.linalg.svd(a[:, :2], compute_uv=False)
-    radius = float(np.sqrt(sv[0] * sv[1])) * max(ref.gray.shape) / 2.0
-    if cfg.refine_outline:
+    radius = float(np.sqrt(sv[0] * sv[1])) * ref.radius
+    # A warped reference that correlates this well shows the reference's side: its fitted
+    # centre is right, and an outline search could only be misled by round edges nearby.
+    if cfg.refine_outline and found["ncc"] < cfg.trusted_ncc:
+        inl = found["pairs"][found["inliers"]]
         focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
         spread = float(np.sqrt(sv[0] / sv[1]))
         refined = refine_centre(gray, centre, radius, cfg.outline_search, focal,
-                                radius_range=(0.85 / spread, 1.15 * spread))
+                                radius_range=(0.85 / spread, 1.15 * spread),
+                                inside_px=found["pts"][inl[:, 1], :2])
         if refined is not None:
             shift = np.subtract(refined[0], centre)
             centre, radius, poly = centre + shift, refined[1], poly + shift
+    # Back to frame pixels.
+    a, poly, centre, radius = a / f, poly / f, centre / f, radius / f
+    pts = found["pts"].copy()
+    pts[:, :3] /= f
     # "Bottom-left" in image terms: the outline corner nearest the frame's lower-left.
     bl = poly[np.argmax(poly[:, 1] - poly[:, 0])]
     return Detection(
         detector=cfg.detector, n_reference_keypoints=len(ref.keypoints),
-        n_scene_keypoints=len(found["pts"]), n_matches=len(found["pairs"]),
+        n_scene_keypoints=len(pts), n_matches=len(found["pairs"]),
         n_inliers=found["n_inliers"],
         affine=tuple(tuple(float(v) for v in row) for row in a),
         polygon_px=tuple((float(x), float(y)) for x, y in poly),
         bottom_left_px=(float(bl[0]), float(bl[1])), centre_px=(float(centre[0]), float(centre[1])),
-        radius_px=radius, ncc=found["ncc"], region_px=tuple(int(v) for v in found["box"]),
-        time_ms=(time.perf_counter() - t0) * 1000.0, reference_keypoints=ref.keypoints,
-        scene_keypoints=found["pts"], matches=found["pairs"], inliers=found["inliers"])
-
+        radius_px=radius, ncc=found["ncc"], region_px=tuple(int(round(v / f)) for v in box),
+        search=how, work_scale=f, time_ms=(time.perf_counter() - t0) * 1000.0,
+        reference_keypoints=ref.keypoints, scene_keypoints=pts, matches=found["pairs"],
+        inliers=found["inliers"])

@@ -15,6 +15,9 @@ import numpy as np
 from biped_cli.config.vision import VisionConfig
 
 
+_CHUNK = 250  # samples scored at once
+
+
 def _solve_affine(src: np.ndarray, dst: np.ndarray) -> np.ndarray:
     """Least-squares affine (2x3) taking src (N, 2) to dst (N, 2)."""
     a = np.c_[src, np.ones(len(src))]
@@ -34,6 +37,58 @@ def plausible(models: np.ndarray, cfg: VisionConfig, size_range, ref_size: float
             & (size > size_range[0]) & (size < size_range[1]))
 
 
+def _hypotheses(src: np.ndarray, dst: np.ndarray, idx: np.ndarray, n_min: int):
+    """Transforms (M, 2, 3) through the sampled point sets idx (M, n_min), and which exist."""
+    s, d = src[idx], dst[idx]  # (M, n, 2)
+    if n_min == 3:
+        a = np.concatenate([s, np.ones((len(idx), 3, 1))], axis=2)
+        ok = np.abs(np.linalg.det(a)) > 1e-6
+        x = np.linalg.solve(np.where(ok[:, None, None], a, np.eye(3)), d)  # (M, 3, 2)
+        return np.transpose(x, (0, 2, 1)), ok
+    # similarity from two points: complex-number ratio of the two segments
+    zs = (s[:, 1, 0] - s[:, 0, 0]) + 1j * (s[:, 1, 1] - s[:, 0, 1])
+    zd = (d[:, 1, 0] - d[:, 0, 0]) + 1j * (d[:, 1, 1] - d[:, 0, 1])
+    ok = np.abs(zs) > 1e-6
+    q = np.where(ok, zd / np.where(ok, zs, 1), 0)
+    t = (d[:, 0, 0] + 1j * d[:, 0, 1]) - q * (s[:, 0, 0] + 1j * s[:, 0, 1])
+    return np.stack([np.stack([q.real, -q.imag, t.real], 1),
+                     np.stack([q.imag, q.real, t.imag], 1)], 1), ok
+
+
+def _best_sample(src, dst, cfg: VisionConfig, size_range, ref_size, rng, n_min):
+    """The best-scoring plausible sampled transform, or None.
+
+    Samples are drawn in chunks; sampling stops once the best transform's inlier fraction w
+    makes a missed better one unlikely (1 - w^n_min)^drawn < 1 %, as adaptive RANSAC does,
+    and at cfg.max_iterations in any case.
+    """
+    k = len(src)
+    sh = np.c_[src, np.ones(k)].astype(np.float32)
+    t2 = cfg.reprojection_px ** 2
+    best, best_cost, drawn = None, np.inf, 0
+    while drawn < cfg.max_iterations:
+        n = min(_CHUNK, cfg.max_iterations - drawn)
+        drawn += n
+        idx = rng.integers(0, k, (n, n_min))
+        distinct = idx[:, 0] != idx[:, 1]
+        if n_min == 3:
+            distinct &= (idx[:, 2] != idx[:, 0]) & (idx[:, 2] != idx[:, 1])
+        models, ok = _hypotheses(src, dst, idx[distinct], n_min)
+        ok &= plausible(models, cfg, size_range, ref_size)
+        if ok.any():
+            models = models[ok].astype(np.float32)
+            res2 = ((np.matmul(sh, models.transpose(0, 2, 1)) - dst.astype(np.float32)) ** 2
+                    ).sum(axis=2)  # (M, K)
+            cost = np.minimum(res2, t2).sum(axis=1)
+            i = int(np.argmin(cost))
+            if cost[i] < best_cost:
+                best, best_cost = models[i].astype(np.float64), cost[i]
+                w = float((res2[i] < t2).mean())
+        if best is not None and (1.0 - w ** n_min) ** drawn < 0.01:
+            break
+    return best
+
+
 def fit_transform(src: np.ndarray, dst: np.ndarray, cfg: VisionConfig, size_range,
                   ref_size: float, rng: np.random.Generator):
     """Robust src -> dst transform (2x3) and inlier mask, or (None, None).
@@ -44,34 +99,11 @@ def fit_transform(src: np.ndarray, dst: np.ndarray, cfg: VisionConfig, size_rang
     n_min = 3 if cfg.transform == "affine" else 2
     if k < max(n_min, cfg.min_inliers):
         return None, None
-    idx = rng.integers(0, k, (cfg.max_iterations, n_min))
-    distinct = idx[:, 0] != idx[:, 1]
-    if n_min == 3:
-        distinct &= (idx[:, 2] != idx[:, 0]) & (idx[:, 2] != idx[:, 1])
-    idx = idx[distinct]
-    s, d = src[idx], dst[idx]  # (M, n, 2)
-    if n_min == 3:
-        a = np.concatenate([s, np.ones((len(idx), 3, 1))], axis=2)
-        ok = np.abs(np.linalg.det(a)) > 1e-6
-        x = np.linalg.solve(np.where(ok[:, None, None], a, np.eye(3)), d)  # (M, 3, 2)
-        models = np.transpose(x, (0, 2, 1))
-    else:  # similarity from two points: complex-number ratio of the two segments
-        zs = (s[:, 1, 0] - s[:, 0, 0]) + 1j * (s[:, 1, 1] - s[:, 0, 1])
-        zd = (d[:, 1, 0] - d[:, 0, 0]) + 1j * (d[:, 1, 1] - d[:, 0, 1])
-        ok = np.abs(zs) > 1e-6
-        q = np.where(ok, zd / np.where(ok, zs, 1), 0)
-        t = (d[:, 0, 0] + 1j * d[:, 0, 1]) - q * (s[:, 0, 0] + 1j * s[:, 0, 1])
-        models = np.stack([np.stack([q.real, -q.imag, t.real], 1),
-                           np.stack([q.imag, q.real, t.imag], 1)], 1)
-    ok &= plausible(models, cfg, size_range, ref_size)
-    if not ok.any():
+    best = _best_sample(src, dst, cfg, size_range, ref_size, rng, n_min)
+    if best is None:
         return None, None
-    models = models[ok].astype(np.float32)
     sh = np.c_[src, np.ones(k)]
-    res2 = ((np.matmul(sh.astype(np.float32), models.transpose(0, 2, 1))
-             - dst.astype(np.float32)) ** 2).sum(axis=2)  # (M, K)
     t2 = cfg.reprojection_px ** 2
-    best = models[np.argmin(np.minimum(res2, t2).sum(axis=1))].astype(np.float64)
     for _ in range(3):  # refine on the inliers, as MSAC implementations do
         inl = ((sh @ best.T - dst) ** 2).sum(axis=1) < t2
         if inl.sum() < n_min:

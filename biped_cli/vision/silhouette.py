@@ -30,8 +30,14 @@ def _outline_shape(elongation: float, radial_dir) -> tuple[np.ndarray, np.ndarra
 
 def _scores(gx, gy, centres: np.ndarray, radii: np.ndarray, shape) -> np.ndarray:
     """Edge score of outlines, (C centres) x (K radii) -> (C, K): mean |gradient . normal| on
-    the outline minus mean gradient on a ring just outside it, where the quiet ground is."""
+    the outline minus mean gradient on a ring just outside it, where the quiet ground is.
+
+    Only outline points whose ring point lies inside the image count (a ball cut by the frame
+    edge has no outline there); an outline with fewer than half its points inside scores
+    -inf.
+    """
     pts, nrm = shape
+    h, w = gx.shape
     c = centres.astype(np.float32)[:, None, None, :]
     r = radii.astype(np.float32)[None, :, None, None]
     out = []
@@ -41,20 +47,25 @@ def _scores(gx, gy, centres: np.ndarray, radii: np.ndarray, shape) -> np.ndarray
         sx = cv2.remap(gx, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
         sy = cv2.remap(gy, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
         out.append(np.abs(sx * nrm[:, 0] + sy * nrm[:, 1]) if ring == 1.0 else np.hypot(sx, sy))
-    return (out[0].mean(axis=1) - out[1].mean(axis=1)).reshape(len(centres), len(radii))
+    valid = (mx >= 0) & (mx <= w - 1) & (my >= 0) & (my <= h - 1)
+    n = valid.sum(axis=1)
+    score = ((out[0] - out[1]) * valid).sum(axis=1) / np.maximum(n, 1)
+    score[n < 0.5 * len(pts)] = -np.inf
+    return score.reshape(len(centres), len(radii))
 
 
 def refine_centre(gray: np.ndarray, centre_px, radius_px: float, search: float = 0.8,
                   focal_px: float | None = None, min_contrast: float = 2.0,
-                  radius_range: tuple[float, float] = (0.84, 1.16)):
+                  radius_range: tuple[float, float] = (0.84, 1.16), inside_px=None):
     """Centre (u, v) and radius (px, across the line of sight) of the ball outline near an
     estimate, or None.
 
     search is the window half-size in radii; radius_range bounds the radius, as multiples of
     radius_px. With focal_px (and the principal point at the
     image centre) the outline is the ellipse a sphere makes off the optical axis, else a
-    circle. None when no outline stands out (edge strength under min_contrast times the
-    window's median gradient).
+    circle. inside_px (N, 2), the matched points on the ball, must lie within the outline:
+    in a cluttered scene the strongest round edge nearby may be another object's. None when no
+    outline stands out (edge strength under min_contrast times the window's median gradient).
     """
     h, w = gray.shape
     off = np.array([centre_px[0] - w / 2.0, centre_px[1] - h / 2.0])
@@ -74,6 +85,8 @@ def refine_centre(gray: np.ndarray, centre_px, radius_px: float, search: float =
     crop = cv2.GaussianBlur(crop.astype(np.float32), (0, 0), 1.0)
     gx, gy = cv2.Sobel(crop, cv2.CV_32F, 1, 0), cv2.Sobel(crop, cv2.CV_32F, 0, 1)
     c0 = np.array([(centre_px[0] - x0) * s, (centre_px[1] - y0) * s])
+    inside = None if inside_px is None or not len(inside_px) else \
+        (np.asarray(inside_px, np.float64) - (x0, y0)) * s
     best_c, best_r, best = c0, _WORK_RADIUS_PX, -1.0
     # Coarse-to-fine grid search over centre and radius (working pixels).
     lo, hi = radius_range
@@ -84,9 +97,12 @@ def refine_centre(gray: np.ndarray, centre_px, radius_px: float, search: float =
         offs = np.arange(-span, span + 1e-9, step)
         grid = np.stack(np.meshgrid(offs, offs), -1).reshape(-1, 2) + best_c
         sc = _scores(gx, gy, grid, radii, shape)
+        if inside is not None:
+            reach = np.hypot(*(grid[:, None, :] - inside[None]).transpose(2, 0, 1)).max(axis=1)
+            sc[reach[:, None] > radii[None, :] + 1.5] = -np.inf
         i, k = np.unravel_index(np.argmax(sc), sc.shape)
         best_c, best_r, best = grid[i], float(radii[k]), float(sc[i, k])
     background = float(np.median(np.hypot(gx, gy)))
-    if best < min_contrast * max(background, 1.0):
+    if not np.isfinite(best) or best < min_contrast * max(background, 1.0):
         return None
     return (float(best_c[0] / s + x0), float(best_c[1] / s + y0)), best_r / s
