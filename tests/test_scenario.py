@@ -49,15 +49,33 @@ def test_detect_command_finds_the_ball(cli, tmp_path):
     code, out, err = cli("detect", "--ball", "1.2", "0.1", "--results", tmp_path)
     assert code == 0, err
     assert "world position x=1.2" in out and "inliers" in out
-    folder = tmp_path / "detect-ball-x1.20-y0.10-r0"
+    (folder,) = tmp_path.glob("detect-ball-x1.20-y0.10-r0-orb-*")
     summary = json.loads((folder / "detection.json").read_text())
     assert summary["found"] and (folder / "Detection.xlsx").exists()
     assert abs(summary["localization"]["world_xyz_m"][0] - 1.2) < 0.05
+    # one number, one meaning: the console's point counts are the figures' and the JSON's
+    assert (f"{summary['reference_keypoints']} reference points (Fig 9.8), "
+            f"{summary['scene_keypoints']} {summary['scene_keypoints_are']} (Fig 9.9)") in out
+    assert summary["scene_keypoints"] == summary["detection"]["n_scene_keypoints"]
+
+
+def test_detect_folder_names_the_detector_and_settings(cli, tmp_path):
+    assert cli("detect", "--ball", "1.2", "0.1", "--results", tmp_path)[0] == 0
+    assert cli("detect", "--ball", "1.2", "0.1", "--detector", "sift",
+               "--results", tmp_path)[0] == 0
+    cfg = tmp_path / "fine.yaml"
+    cfg.write_text("vision:\n  ratio_threshold: 0.8\n")
+    assert cli("detect", "--ball", "1.2", "0.1", "--config", cfg, "--results", tmp_path)[0] == 0
+    names = sorted(p.name for p in tmp_path.glob("detect-*"))
+    assert len(names) == 3 and sum("-sift-" in n for n in names) == 1, names
 
 
 def test_detect_outside_view_is_bad_input(cli, tmp_path):
-    code, _, err = cli("detect", "--ball", "1.5", "5", "--results", tmp_path)
+    code, _, err = cli("detect", "--ball", "1.5", "5", "--results", tmp_path / "r")
     assert code == 2 and "outside the camera's view" in err and err.count("\n") == 1
+    code, _, err = cli("detect", "--ball", "0", "5", "--results", tmp_path / "r")
+    assert code == 2 and err.count("\n") == 1
+    assert not (tmp_path / "r").exists()  # bad input leaves nothing behind
 
 
 def test_detect_no_ball_in_photo_exits_10(cli, tmp_path):
@@ -82,16 +100,18 @@ def test_detect_unreadable_photo(cli, tmp_path):
 
 def test_photo_gives_pixels_only_unless_camera_is_given(cli, tmp_path):
     assert cli("detect", "--ball", "1.4", "-0.2", "--results", tmp_path)[0] == 0
-    photo = tmp_path / "detect-ball-x1.40-y-0.20-r0" / "scene.png"
+    (photo,) = tmp_path.glob("detect-ball-x1.40-y-0.20-r0-orb-*/scene.png")
     code, out, err = cli("detect", "--scene", photo, "--results", tmp_path / "p")
     assert code == 0, err
     assert "centre at pixel" in out and "world position" not in out
-    summary = json.loads((tmp_path / "p" / "detect-scene" / "detection.json").read_text())
+    (found,) = (tmp_path / "p").glob("detect-scene-orb-*/detection.json")
+    summary = json.loads(found.read_text())
     assert summary["localization"]["world_xyz_m"] is None and summary["scenario"] is None
     # the URDF torso camera: 1.01 m above the ground, 0.09 m ahead, pitched 45 deg down
     code, out, err = cli("detect", "--scene", photo, "--camera-height", "1.01",
                          "--camera-pitch", "45", "--results", tmp_path / "m")
     assert code == 0, err
-    world = json.loads((tmp_path / "m" / "detect-scene" / "detection.json").read_text())
+    (found,) = (tmp_path / "m").glob("detect-scene-orb-*/detection.json")
+    world = json.loads(found.read_text())
     x, y, _ = world["localization"]["world_xyz_m"]
     assert abs(x - 1.4) < 0.12 and abs(y + 0.2) < 0.05  # forward offset not given: 0.08 default

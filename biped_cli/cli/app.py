@@ -292,7 +292,6 @@ def detect(
 ) -> None:
     """Find the soccer ball in the torso camera's view (or a photo) by feature matching."""
     from biped_cli.experiments.detection import run_detection
-    from biped_cli.experiments.runfolder import ensure_writable
     from biped_cli.experiments.scenario import detection_folder
 
     cfg = _config(config)
@@ -303,13 +302,10 @@ def detect(
     camera = {
         k: v for k, v in (("height_m", camera_height), ("pitch_deg", camera_pitch)) if v is not None
     }
-    ensure_writable(results)
     xy = tuple(vision_cfg.ball_default_xy if ball is None else ball)
-    folder = (
-        results / f"detect-{scene.stem}"
-        if scene is not None
-        else detection_folder(results, xy, rotation)
-    )
+    # The run folder is created only when there is something to write (not on bad input).
+    folder = detection_folder(results, vision_cfg, None if scene else xy, rotation, scene,
+                              reference, camera or None)
     summary = run_detection(
         vision_cfg,
         ball_xy=xy,
@@ -324,8 +320,9 @@ def detect(
     det, loc = summary["detection"], summary["localization"] or {}
     u, v = det["centre_px"]
     out.print(
-        f"ball found by {det['detector']}: {det['n_reference_keypoints']} reference / "
-        f"{det['n_scene_keypoints']} scene keypoints, {det['n_matches']} matches, "
+        f"ball found by {det['detector']}: {summary['reference_keypoints']} reference points "
+        f"(Fig 9.8), {summary['scene_keypoints']} {summary['scene_keypoints_are']} (Fig 9.9), "
+        f"{det['n_matches']} matches, "
         f"{det['n_inliers']} inliers, {summary['time_ms']:.1f} ms"
     )
     out.print(f"centre at pixel ({u:.1f}, {v:.1f})")

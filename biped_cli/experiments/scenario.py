@@ -7,10 +7,13 @@ tables, so execution needs no relearning. A moved ball is a new scenario and lea
 from __future__ import annotations
 
 import dataclasses
+import hashlib
+import json
 from dataclasses import dataclass
 from pathlib import Path
 
 from biped_cli.config.schema import Config
+from biped_cli.config.vision import VisionConfig
 
 AUTO = "auto"
 
@@ -24,10 +27,27 @@ class Sighting:
     folder: Path
 
 
-def detection_folder(results: Path, ball_xy, rotation_deg: float) -> Path:
-    """Where a rendered-scene detection writes its figures: named by the requested ball pose."""
-    x, y = (float(v) for v in ball_xy)
-    return Path(results) / f"detect-ball-x{x:.2f}-y{y:.2f}-r{rotation_deg:g}"
+def detection_folder(results: Path, vision: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
+                     scene_path: Path | None = None, reference_path: Path | None = None,
+                     camera_params: dict | None = None) -> Path:
+    """Where a detection writes its figures: named by the scene (the requested ball pose, or
+    the photo's name), the detector, and a fingerprint of everything else that changes the
+    answer (every vision setting, the photo's and the reference's bytes, the camera)."""
+    ident = {"vision": dataclasses.asdict(vision), "camera": camera_params or {},
+             "ball_xy": None if ball_xy is None else [float(v) for v in ball_xy],
+             "rotation_deg": float(rotation_deg)}
+    for key, path in (("scene", scene_path), ("reference", reference_path)):
+        if path is not None and Path(path).is_file():
+            ident[key] = hashlib.sha256(Path(path).read_bytes()).hexdigest()
+        elif path is not None:
+            ident[key] = str(path)
+    digest = hashlib.sha256(json.dumps(ident, sort_keys=True).encode()).hexdigest()[:8]
+    if scene_path is not None:
+        name = f"detect-{Path(scene_path).stem}"
+    else:
+        x, y = (float(v) for v in ball_xy)
+        name = f"detect-ball-x{x:.2f}-y{y:.2f}-r{rotation_deg:g}"
+    return Path(results) / f"{name}-{vision.detector}-{digest}"
 
 
 def sight(config: Config, results: Path, ball_xy=None, rotation_deg: float = 0.0) -> Sighting:
@@ -38,7 +58,7 @@ def sight(config: Config, results: Path, ball_xy=None, rotation_deg: float = 0.0
     from biped_cli.experiments.detection import run_detection  # OpenCV only when asked
 
     xy = tuple(config.vision.ball_default_xy if ball_xy is None else ball_xy)
-    folder = detection_folder(results, xy, rotation_deg)
+    folder = detection_folder(results, config.vision, xy, rotation_deg)
     summary = run_detection(config.vision, ball_xy=xy, rotation_deg=rotation_deg, out_dir=folder)
     return Sighting(summary["scenario"], summary, folder)
 
