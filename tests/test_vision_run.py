@@ -91,8 +91,9 @@ def test_missing_and_unreadable_images_raise_config_error(tmp_path):
 
 def test_ball_out_of_view_and_bad_settings_raise_config_error(tmp_path):
     with pytest.raises(ConfigError, match="outside the camera's view"):
-        detection_run.run_detection(CFG, (-2.0, 0.0), 0.0, tmp_path,
+        detection_run.run_detection(CFG, (-2.0, 0.0), 0.0, tmp_path / "run",
                                     camera_params=DEFAULT_CAMERA)
+    assert not (tmp_path / "run").exists()  # bad input leaves no run folder behind
     with pytest.raises(ConfigError, match="vision.detector"):
         detection_run.run_detection(replace(CFG, detector="brief"), None, 0.0, tmp_path)
     with pytest.raises(ConfigError, match="unknown camera parameter"):

@@ -156,6 +156,21 @@ def _write_xlsx(path: Path, summary: dict) -> None:
         raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
 
 
+def _scene(cfg: VisionConfig, camera, ball_xy, rotation_deg: float, scene_path):
+    """(rendered shot or None, BGR image, view, projection, scene name) of a photo or render."""
+    if scene_path is not None:
+        image = read_image(scene_path, "scene")
+        image = image[..., :3] if image.ndim == 3 else image
+        h, w = image.shape[:2]
+        view, proj = scene.camera_matrices(replace(cfg, image_width=w, image_height=h), camera)
+        return None, image, view, proj, str(scene_path)
+    ball_xy = tuple(cfg.ball_default_xy if ball_xy is None else ball_xy)
+    with scene.SceneRenderer(cfg, camera) as renderer:
+        shot = renderer.render(ball_xy, rotation_deg)
+    name = f"rendered ball x={ball_xy[0]:.2f} y={ball_xy[1]:.2f} rot={rotation_deg:g}"
+    return shot, shot.bgr, shot.view, shot.projection, name
+
+
 def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
                   out_dir: Path = Path("results/detect"), scene_path: Path | None = None,
                   reference_path: Path | None = None, camera_params: dict | None = None) -> dict:
@@ -172,21 +187,9 @@ def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
     reference_img = load_reference(cfg, reference_path)
     reference = vision.prepare_reference(reference_img, cfg)
     camera = resolve_camera(cfg, camera_params)
-    shot = None
-    if scene_path is not None:
-        scene_img = read_image(scene_path, "scene")
-        scene_img = scene_img[..., :3] if scene_img.ndim == 3 else scene_img
-        height, width = scene_img.shape[:2]
-        view, proj = scene.camera_matrices(replace(cfg, image_width=width, image_height=height),
-                                           camera)
-        scene_name = str(scene_path)
-    else:
-        ball_xy = tuple(cfg.ball_default_xy if ball_xy is None else ball_xy)
-        with scene.SceneRenderer(cfg, camera) as renderer:
-            shot = renderer.render(ball_xy, rotation_deg)
-        scene_img, view, proj = shot.bgr, shot.view, shot.projection
-        height, width = scene_img.shape[:2]
-        scene_name = f"rendered ball x={ball_xy[0]:.2f} y={ball_xy[1]:.2f} rot={rotation_deg:g}"
+    shot, scene_img, view, proj, scene_name = _scene(cfg, camera, ball_xy, rotation_deg,
+                                                     scene_path)
+    height, width = scene_img.shape[:2]
     det = vision.detect(reference, scene_img, cfg)
     if det is None:
         loc = None
