@@ -232,8 +232,8 @@ def _detection_dict(det: vision.Detection) -> dict:
 def _scene_points_what(det) -> str:
     """What the scene points in the console, detection.json and Fig 9.9 are."""
     if det is None or det.search.endswith("whole-frame points"):
-        return "scene points (whole frame)"
-    return "scene points (candidate region)"
+        return "scene points of the whole frame"
+    return "scene points of the candidate region"
 
 
 def _write_outputs(out_dir, reference, reference_img, scene_img, det, scene_points,
