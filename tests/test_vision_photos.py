@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
+import photo_scenes
 import pytest
 
-import photo_scenes
 from biped_cli.config.vision import VisionConfig
 from biped_cli.experiments.detection import load_reference
 from biped_cli.vision import features as vision

@@ -14,7 +14,6 @@ import numpy as np
 
 from biped_cli.config.vision import VisionConfig
 
-
 _CHUNK = 250  # samples scored at once
 
 
