@@ -1,7 +1,9 @@
 """One detection run: render (or read) a scene, find the ball, localize it, write the outputs.
 
 Outputs in ``out_dir``: the thesis figures (``fig9_8..fig9_11_*.png``), the scene that was
-searched (``scene.png``), ``detection.json`` and ``Detection.xlsx`` (one row). Every file is
+searched (``scene.png``), ``detection.json`` and ``Detection.xlsx`` (one row). A scene larger
+than ``FIGURE_MAX_PX`` is drawn scaled down (``figure_scale`` in the JSON); the numbers are in
+the scene's own pixels. Every file is
 written to a temporary name and renamed.
 
 Localization (thesis 4.6, 5.3): the ball's centre pixel becomes a world point — from the depth
@@ -31,6 +33,7 @@ from biped_cli.vision import drawing, localization
 from biped_cli.vision import features as vision
 
 REFERENCE_PATH = asset_path("ball_reference.png")
+FIGURE_MAX_PX = 1280  # scene.png and the figures of a larger photo are drawn scaled to this
 XLSX_HEADERS = (
     "Scene", "Detector", "Keypoints Reference", "Keypoints Scene", "Matches", "Inliers",
     "Transform (2x3)", "Polygon (px)", "Pixel Position (u v)", "World Position (x y m)",
@@ -236,8 +239,28 @@ def _scene_points_what(det) -> str:
     return "scene points of the candidate region"
 
 
+def _for_display(scene_img, det, scene_points):
+    """The scene, detection and points scaled so the image is at most FIGURE_MAX_PX wide or
+    high (a 6000x4000 photo's figures would take seconds to encode), and that scale."""
+    g = min(1.0, FIGURE_MAX_PX / max(scene_img.shape[:2]))
+    if g == 1.0:
+        return scene_img, det, scene_points, g
+    small = cv2.resize(scene_img, None, fx=g, fy=g, interpolation=cv2.INTER_AREA)
+    pts = scene_points.copy()
+    pts[:, :3] *= g
+    if det is not None:
+        scale = lambda ps: tuple((float(x * g), float(y * g)) for x, y in ps)  # noqa: E731
+        kps = det.scene_keypoints.copy()
+        kps[:, :3] *= g
+        det = replace(det, polygon_px=scale(det.polygon_px), centre_px=scale([det.centre_px])[0],
+                      bottom_left_px=scale([det.bottom_left_px])[0], scene_keypoints=kps)
+    return small, det, pts, g
+
+
 def _write_outputs(out_dir, reference, reference_img, scene_img, det, scene_points,
                    summary) -> None:
+    scene_img, det, scene_points, g = _for_display(scene_img, det, scene_points)
+    summary["figure_scale"] = g  # figure px per scene px
     ok, buf = cv2.imencode(".png", scene_img)
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
