@@ -14,6 +14,7 @@ photo at 1100x900 and 6000x4000 (a composited frame scaled up), end to end throu
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
@@ -35,13 +36,17 @@ from biped_cli.vision import features as vision  # noqa: E402
 PARTS = (("tune", photo_scenes.TUNE, 11), ("held out", photo_scenes.HELD_OUT, 12))
 
 
+CPU_MS: list[float] = []  # process CPU time per detect call (both threads), less load-bound
+
+
 def _timed(ref, frame, cfg, repeat: int):
     """Median wall time (ms) of detect on one frame, and its result."""
     times, out = [], None
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         out = vision.detect(ref, frame, cfg)
         times.append((time.perf_counter() - t) * 1000.0)
+        CPU_MS.append((time.process_time() - c) * 1000.0)
     return statistics.median(times), out
 
 
@@ -108,6 +113,10 @@ def main() -> None:
           f"{'p90':>7} {'range':>12} {'empty ms':>8} {'p90':>7}")
     for name, photos, seed in PARTS:
         _part(name, photos, seed, ref, ball, cfg, args)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"CPU time per photo (all parts, both threads): median "
+          f"{statistics.median(CPU_MS):.1f} ms; load average {load:.1f} on {os.cpu_count()} "
+          "cores")
     _large(ref, ball, cfg, max(args.repeat, 5))
 
 
