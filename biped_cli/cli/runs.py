@@ -170,9 +170,9 @@ def detect(
     det, loc = summary["detection"], summary["localization"] or {}
     u, v = det["centre_px"]
     out.print(
-        f"ball found by {det['detector']}: {det['n_reference_keypoints']} reference / "
-        f"{det['n_scene_keypoints']} scene keypoints, {det['n_matches']} matches, "
-        f"{det['n_inliers']} inliers, {summary['time_ms']:.1f} ms"
+        f"ball found by {det['detector']}: {summary['reference_keypoints']} reference points "
+        f"(Fig 9.8), {summary['scene_keypoints']} {summary['scene_keypoints_are']} (Fig 9.9), "
+        f"{det['n_matches']} matches, {det['n_inliers']} inliers, {summary['time_ms']:.1f} ms"
     )
     out.print(f"centre at pixel ({u:.1f}, {v:.1f})")
     if loc.get("world_xyz_m"):

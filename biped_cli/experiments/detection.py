@@ -1,7 +1,9 @@
 """One detection run: render (or read) a scene, find the ball, localize it, write the outputs.
 
 Outputs in ``out_dir``: the thesis figures (``fig9_8..fig9_11_*.png``), the scene that was
-searched (``scene.png``), ``detection.json`` and ``Detection.xlsx`` (one row). Every file is
+searched (``scene.png``), ``detection.json`` and ``Detection.xlsx`` (one row). A scene larger
+than ``FIGURE_MAX_PX`` is drawn scaled down (``figure_scale`` in the JSON); the numbers are in
+the scene's own pixels. Every file is
 written to a temporary name and renamed.
 
 Localization (thesis 4.6, 5.3): the ball's centre pixel becomes a world point — from the depth
@@ -31,6 +33,7 @@ from biped_cli.vision import drawing, localization
 from biped_cli.vision import features as vision
 
 REFERENCE_PATH = asset_path("ball_reference.png")
+FIGURE_MAX_PX = 1280  # scene.png and the figures of a larger photo are drawn scaled to this
 XLSX_HEADERS = (
     "Scene", "Detector", "Keypoints Reference", "Keypoints Scene", "Matches", "Inliers",
     "Transform (2x3)", "Polygon (px)", "Pixel Position (u v)", "World Position (x y m)",
@@ -139,7 +142,8 @@ def _write_xlsx(path: Path, summary: dict) -> None:
     fmt = lambda seq: " ".join(f"{v:.3f}" for v in seq)  # noqa: E731
     if d is None:
         ws.append([summary["scene"], summary["detector"], summary["reference_keypoints"],
-                   None, None, None, None, None, None, None, None, summary["time_ms"]])
+                   summary["scene_keypoints"], None, None, None, None, None, None, None,
+                   summary["time_ms"]])
     else:
         world = loc.get("world_xyz_m")
         ws.append([summary["scene"], d["detector"], d["n_reference_keypoints"],
@@ -155,40 +159,40 @@ def _write_xlsx(path: Path, summary: dict) -> None:
         raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
 
 
+def _scene(cfg: VisionConfig, camera, ball_xy, rotation_deg: float, scene_path):
+    """(rendered shot or None, BGR image, view, projection, scene name) of a photo or render."""
+    if scene_path is not None:
+        image = read_image(scene_path, "scene")
+        image = image[..., :3] if image.ndim == 3 else image
+        h, w = image.shape[:2]
+        view, proj = scene.camera_matrices(replace(cfg, image_width=w, image_height=h), camera)
+        return None, image, view, proj, str(scene_path)
+    ball_xy = tuple(cfg.ball_default_xy if ball_xy is None else ball_xy)
+    with scene.SceneRenderer(cfg, camera) as renderer:
+        shot = renderer.render(ball_xy, rotation_deg)
+    name = f"rendered ball x={ball_xy[0]:.2f} y={ball_xy[1]:.2f} rot={rotation_deg:g}"
+    return shot, shot.bgr, shot.view, shot.projection, name
+
+
 def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
                   out_dir: Path = Path("results/detect"), scene_path: Path | None = None,
                   reference_path: Path | None = None, camera_params: dict | None = None) -> dict:
     """Render (or read) a scene, detect and localize the ball, write figures, JSON and XLSX.
 
     Returns the summary written to detection.json. Raises NotFoundError (after writing the
-    outputs) when no ball is found, ConfigError for bad settings or images.
+    outputs) when no ball is found, ConfigError for bad settings or images (then out_dir is
+    not created).
     """
     problems = cfg.validate()
     if problems:
         raise ConfigError("; ".join(problems))
-    out_dir = Path(out_dir)
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise OutputError(f"cannot create {out_dir}: {exc.strerror or exc}") from None
+    out_dir = Path(out_dir)  # created only once there is something to write into it
     reference_img = load_reference(cfg, reference_path)
     reference = vision.prepare_reference(reference_img, cfg)
     camera = resolve_camera(cfg, camera_params)
-    shot = None
-    if scene_path is not None:
-        scene_img = read_image(scene_path, "scene")
-        scene_img = scene_img[..., :3] if scene_img.ndim == 3 else scene_img
-        height, width = scene_img.shape[:2]
-        view, proj = scene.camera_matrices(replace(cfg, image_width=width, image_height=height),
-                                           camera)
-        scene_name = str(scene_path)
-    else:
-        ball_xy = tuple(cfg.ball_default_xy if ball_xy is None else ball_xy)
-        with scene.SceneRenderer(cfg, camera) as renderer:
-            shot = renderer.render(ball_xy, rotation_deg)
-        scene_img, view, proj = shot.bgr, shot.view, shot.projection
-        height, width = scene_img.shape[:2]
-        scene_name = f"rendered ball x={ball_xy[0]:.2f} y={ball_xy[1]:.2f} rot={rotation_deg:g}"
+    shot, scene_img, view, proj, scene_name = _scene(cfg, camera, ball_xy, rotation_deg,
+                                                     scene_path)
+    height, width = scene_img.shape[:2]
     det = vision.detect(reference, scene_img, cfg)
     if det is None:
         loc = None
@@ -199,9 +203,13 @@ def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
     else:
         loc = _localize(cfg, det, shot, view, proj, width, height)
     world = None if loc is None else loc["world_xyz_m"]
+    scene_points = vision.strongest_points(scene_img, cfg) if det is None else \
+        det.scene_keypoints
     summary = {
         "scene": scene_name, "found": det is not None, "detector": cfg.detector,
         "reference_keypoints": len(reference.keypoints),
+        "scene_keypoints": len(scene_points),
+        "scene_keypoints_are": _scene_points_what(det),
         "camera": asdict(camera), "image_size_px": [width, height],
         "time_ms": None if det is None else det.time_ms,
         "detection": None if det is None else _detection_dict(det),
@@ -210,7 +218,7 @@ def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
     }
     if shot is not None:
         summary["ground_truth"] = _ground_truth(cfg, shot, det, world)
-    _write_outputs(out_dir, cfg, reference, reference_img, scene_img, det, summary)
+    _write_outputs(out_dir, reference, reference_img, scene_img, det, scene_points, summary)
     if det is None:
         raise NotFoundError(f"no ball found in the scene; figures and detection.json are in "
                             f"{out_dir}")
@@ -220,19 +228,47 @@ def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
 def _detection_dict(det: vision.Detection) -> dict:
     keep = ("detector", "n_reference_keypoints", "n_scene_keypoints", "n_matches", "n_inliers",
             "affine", "polygon_px", "bottom_left_px", "centre_px", "radius_px", "ncc",
-            "region_px", "time_ms")
+            "region_px", "search", "work_scale", "time_ms")
     return {k: getattr(det, k) for k in keep}
 
 
-def _write_outputs(out_dir, cfg, reference, reference_img, scene_img, det, summary) -> None:
+def _scene_points_what(det) -> str:
+    """What the scene points in the console, detection.json and Fig 9.9 are."""
+    if det is None or det.search.endswith("whole-frame points"):
+        return "scene points of the whole frame"
+    return "scene points of the candidate region"
+
+
+def _for_display(scene_img, det, scene_points):
+    """The scene, detection and points scaled so the image is at most FIGURE_MAX_PX wide or
+    high (a 6000x4000 photo's figures would take seconds to encode), and that scale."""
+    g = min(1.0, FIGURE_MAX_PX / max(scene_img.shape[:2]))
+    if g == 1.0:
+        return scene_img, det, scene_points, g
+    small = cv2.resize(scene_img, None, fx=g, fy=g, interpolation=cv2.INTER_AREA)
+    pts = scene_points.copy()
+    pts[:, :3] *= g
+    if det is not None:
+        scale = lambda ps: tuple((float(x * g), float(y * g)) for x, y in ps)  # noqa: E731
+        kps = det.scene_keypoints.copy()
+        kps[:, :3] *= g
+        det = replace(det, polygon_px=scale(det.polygon_px), centre_px=scale([det.centre_px])[0],
+                      bottom_left_px=scale([det.bottom_left_px])[0], scene_keypoints=kps)
+    return small, det, pts, g
+
+
+def _write_outputs(out_dir, reference, reference_img, scene_img, det, scene_points,
+                   summary) -> None:
+    scene_img, det, scene_points, g = _for_display(scene_img, det, scene_points)
+    summary["figure_scale"] = g  # figure px per scene px
     ok, buf = cv2.imencode(".png", scene_img)
     try:
+        out_dir.mkdir(parents=True, exist_ok=True)
         with atomic_path(out_dir / "scene.png") as tmp:
             tmp.write_bytes(buf.tobytes())
-        drawing.draw_all(reference_img, scene_img, det,
-                         reference.keypoints[:reference.n_strongest],
-                         vision.strongest_points(scene_img, cfg), cfg.n_reference_points,
-                         cfg.n_scene_points, out_dir)
+        drawing.draw_all(reference_img, scene_img, det, reference.keypoints, scene_points,
+                         out_dir, f"reference points ({len(reference.scales)} scales)",
+                         summary["scene_keypoints_are"])
         write_text(out_dir / "detection.json", json.dumps(summary, indent=2) + "\n")
     except OSError as exc:
         raise OutputError(f"cannot write into {out_dir}: {exc.strerror or exc}") from None
