@@ -34,7 +34,8 @@ class WalkConfig:
     max_joint_speed_rad_s: float = _f(6.0, "joint speed limit while walking (rad/s)",
                                       "urdf/biped.urdf velocity limit")
     stand_s: float = _f(0.5, "stand still on both feet before walking (s)", "thesis 5.4.2")
-    blend_cycles: float = _f(1.0, "gait amplitude ramps 0 -> 1 over this many periods")
+    blend_cycles: float = _f(0.25, "gait amplitude ramps 0 -> 1 over this many periods (a slow "
+                             "ramp scissors the loaded feet: both slide back ~0.07 m unseen)")
     pitch_p: float = _f(0.5, "torso-pitch P: hip target change per rad of torso pitch",
                         "thesis Table 5.1 (balance); gain measured")
     zmp_rad_per_m: float = _f(0.05, "ZMP compensator: stance-ankle change per m of filtered ZMP "
@@ -54,10 +55,16 @@ class WalkConfig:
     settle_max_s: float = _f(2.0, "after the stop, wait at most this long to be still (s)")
     settle_speed_mps: float = _f(0.01, "still: torso speed below this (m/s)")
     max_walk_s: float = _f(60.0, "safety cap on walking time (s)")
-    odo_slip_tables_m: float = _f(0.0135, "odometry, tables trajectory: stance-foot slide "
+    odo_slip_tables_m: float = _f(0.0215, "odometry, tables trajectory: stance-foot slide "
                                   "added to each FK step (m), calibrated once in simulation")
-    odo_slip_gait_m: float = _f(0.024, "odometry, gait trajectory: stance-foot slide added to "
+    odo_slip_gait_m: float = _f(0.021, "odometry, gait trajectory: stance-foot slide added to "
                                 "each FK step (m), calibrated once in simulation")
+    odo_slip_capped_tables_m: float = _f(-0.021, "odometry, tables trajectory: stance-foot "
+                                         "slide of a step whose swing hip the ball guard held "
+                                         "(m), calibrated once in simulation")
+    odo_slip_capped_gait_m: float = _f(-0.0185, "odometry, gait trajectory: stance-foot slide of "
+                                       "a step whose swing hip the ball guard held (m), "
+                                       "calibrated once in simulation")
     stop_carry_m: float = _f(0.011, "how far the stop moves the leading toe (m), calibrated")
     swing_overshoot_m: float = _f(0.32, "ball guard: a swing's toe reaches this far past its "
                                   "landing (m), measured by FK")

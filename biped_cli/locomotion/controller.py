@@ -45,7 +45,9 @@ class WalkController:
         self.T, self.dt = ref.period_s, world.physics.time_step_s
         self.target = target_toe_x  # leading-toe x (m) the stop aims for; None: never stop
         self.contact = {s: ContactFilter(cfg.touchdown_force_n, cfg.touchdown_ticks) for s in SIDES}
-        self.odo = Odometry(slip_m, world.geometry.ankle_to_toe_m)
+        capped = cfg.odo_slip_capped_tables_m if cfg.trajectory == "tables" else (
+            cfg.odo_slip_capped_gait_m)
+        self.odo = Odometry(slip_m, world.geometry.ankle_to_toe_m, capped_slip_m=capped)
         self.stage, self.stage_t, self.phase = "stand", 0.0, 0.0
         self.step_index = 0  # next landing: even = left swing, odd = right swing
         self.pause_s = 0.0
@@ -117,7 +119,7 @@ class WalkController:
         dx = self.fk_dx(s, landed)
         rec = self.strides[-1]
         rec.end_s, rec.torso_x_m = t, float(s["pos"][0])
-        rec.step_odo_m = self.odo.touchdown(landed, dx)
+        rec.step_odo_m = self.odo.touchdown(landed, dx, self.hip_cap is not None)
         rec.step_m = self.w.ankle_x(landed) - self.w.ankle_x(OTHER[landed])
         foot = self.w.link_position(f"{landed}_foot")
         rec.foot_xy_m = (self.w.ankle_x(landed), float(foot[1]))

@@ -36,17 +36,22 @@ class Odometry:
     the encoder angles and IMU pitch. A stance foot slides forward a little in every stance
     (all the odometry error is that slip; FK at touchdown is within a millimetre), so each
     step is corrected by ``slip_m``, calibrated once against the simulation (docs/walk.md).
+    A step whose swing hip was held by the ball guard slides differently (the stance foot
+    slides back under the shorter swing), so it has its own ``capped_slip_m``.
     """
 
-    def __init__(self, slip_m: float, ankle_to_toe_m: float, start_ankle_x: float = 0.0):
+    def __init__(self, slip_m: float, ankle_to_toe_m: float, start_ankle_x: float = 0.0,
+                 capped_slip_m: float | None = None):
         self.slip_m = slip_m
+        self.capped_slip_m = slip_m if capped_slip_m is None else capped_slip_m
         self.ankle_to_toe_m = ankle_to_toe_m
         self.ankle = {"left": start_ankle_x, "right": start_ankle_x}
         self.leading = [start_ankle_x]
 
-    def touchdown(self, landed: str, fk_dx_m: float) -> float:
-        """Record ``landed`` touching down ``fk_dx_m`` ahead of the other ankle; the step (m)."""
-        step = fk_dx_m + self.slip_m
+    def touchdown(self, landed: str, fk_dx_m: float, capped: bool = False) -> float:
+        """Record ``landed`` touching down ``fk_dx_m`` ahead of the other ankle (its swing hip
+        held by the ball guard if ``capped``); the step (m)."""
+        step = fk_dx_m + (self.capped_slip_m if capped else self.slip_m)
         self.ankle[landed] = self.ankle[OTHER[landed]] + step
         self.leading.append(max(self.ankle.values()))
         return step
