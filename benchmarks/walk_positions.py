@@ -1,7 +1,8 @@
 """Walk to the ball at 20 positions (0.8-3.0 m toe-to-ball, lateral -0.1..0.1 m) with the
 table strides and with the continuous gait; print one table per trajectory.
 
-Run: python benchmarks/walk_positions.py  (about a minute per trajectory)
+Run from the checkout root: PYTHONPATH=. python benchmarks/walk_positions.py  (about a
+minute per trajectory; without PYTHONPATH a worktree runs the editable install's code)
 """
 
 from __future__ import annotations
@@ -28,22 +29,26 @@ def main() -> None:
         ref, slip, _ = reference(cfg, store)
         lo, hi = cfg.walk.stop_band_m
         print(f"\n### trajectory {kind}, guide {cfg.walk.guide}\n")
-        print("| D (m) | y (m) | outcome | gap (m) | band | strides | ball touched | wall (s) |")
-        print("|---|---|---|---|---|---|---|---|")
-        gaps, ok, falls = [], 0, 0
+        print("| D (m) | y (m) | outcome | gap (m) | band | strides | ball touched "
+              "| ball moved (m) | wall (s) |")
+        print("|---|---|---|---|---|---|---|---|---|")
+        gaps, ok, falls, touched = [], 0, 0, 0
         for k, d in enumerate(np.linspace(0.8, 3.0, 20)):
             y = (-0.1, -0.05, 0.0, 0.05, 0.1)[k % 5]
             x = START_TOE_M + d + r
             res = walk(cfg, ref, (x, y), x, slip)  # aims at the true ball: no vision error
             band = lo <= res.stop_gap_m <= hi and res.outcome == "reached"
-            ok, falls = ok + band, falls + res.falls
+            ok, falls, touched = ok + band, falls + res.falls, touched + res.ball_touched
             gaps.append(res.stop_gap_m)
             print(f"| {d:.2f} | {y:+.2f} | {res.outcome} | {res.stop_gap_m:.3f} | "
                   f"{'yes' if band else 'NO'} | {len(res.strides)} | "
-                  f"{'YES' if res.ball_touched else 'no'} | {res.wall_s:.2f} |")
+                  f"{'YES' if res.ball_touched else 'no'} | {res.ball_moved_m:.3f} | "
+                  f"{res.wall_s:.2f} |")
         g = np.array(gaps)
-        print(f"\nin band {ok}/20, falls {falls}, gap mean {np.nanmean(g):.3f} "
-              f"sd {np.nanstd(g):.3f} min {np.nanmin(g):.3f} max {np.nanmax(g):.3f}")
+        off = np.nanmax(np.abs(g - cfg.walk.band_centre_m))
+        print(f"\nin band {ok}/20, falls {falls}, ball touched {touched}, gap mean "
+              f"{np.nanmean(g):.3f} sd {np.nanstd(g):.3f} min {np.nanmin(g):.3f} "
+              f"max {np.nanmax(g):.3f}, |gap - {cfg.walk.band_centre_m:.3f}| max {off:.3f}")
 
 
 if __name__ == "__main__":

@@ -95,3 +95,26 @@ def test_unreachable_ball_exit_code(cli, tmp_path, ball):
     assert code == 22 and err.count("\n") == 1, err
     (folder,) = tmp_path.glob("walk-*")
     assert json.loads((folder / "run.json").read_text())["outcome"] == "unreachable"
+
+
+GRID = [(0.8, -0.1), (1.35, 0.1), (1.9, 0.0), (2.45, -0.05), (3.0, 0.05)]
+
+
+def test_walks_on_the_tables_reach_every_ball_of_a_grid(config, tmp_path):
+    """Issue 9's bar on a small grid (toe to ball surface 0.8-3.0 m, up to 0.1 m aside, the
+    tables trajectory, aiming at the true ball): every walk reached, no fall, the stop gap
+    inside walk.stop_band_m, the ball never touched."""
+    from biped_cli.experiments.walk import reference
+    from biped_cli.locomotion.walking import walk
+
+    assert config.walk.trajectory == "tables"
+    ref, slip, _ = reference(config, tmp_path / "lookup.sqlite")
+    lo, hi = config.walk.stop_band_m
+    r = config.vision.ball_radius_m
+    for d, y in GRID:
+        x = 0.15 + d + r  # the sole reaches 0.15 m ahead of the ankles at x = 0
+        res = walk(config, ref, (x, y), x, slip)
+        where = f"ball {d} m ahead, {y:+} m aside"
+        assert res.outcome == "reached" and res.falls == 0, where
+        assert lo <= res.stop_gap_m <= hi, f"{where}: gap {res.stop_gap_m:.3f} m"
+        assert not res.ball_touched and res.ball_moved_m < 1e-3, where
