@@ -9,6 +9,8 @@ from biped_cli.learning.runner import Rngs, learn
 from biped_cli.outputs.workbooks import (
     GRAPH_HEADERS,
     INTERMEDIATE_HEADERS,
+    TIME_UNIT,
+    UNIT_NOTES,
     final_headers,
     sheet_name,
     write_all,
@@ -94,10 +96,14 @@ def test_final_layout_round_trip(written):
         "Action Taken :",
         "Next State :",
     )
+    # every move, the uncounted goal move last: three sequences of one length, Iterations + 1
     steps = rec.steps[rec.steps["episode"] == N]
-    assert [v for v in rows[24] if v is not None] == steps["state_deg"].tolist()
-    assert [v for v in rows[27] if v is not None] == steps.loc[steps["counted"], "action"].tolist()
-    assert [v for v in rows[30] if v is not None] == steps["next_state_deg"].tolist()
+    starts, taken, nexts = ([v for v in rows[r] if v is not None] for r in (24, 27, 30))
+    assert starts == steps["state_deg"].tolist()
+    assert taken == steps["action"].tolist()
+    assert nexts == steps["next_state_deg"].tolist()
+    assert len(starts) == len(taken) == len(nexts) == ep["iterations"] + 1
+    assert starts[1:] == nexts[:-1]  # lined up: each move starts where the last one ended
 
 
 def test_graph_round_trip(written):
@@ -111,3 +117,35 @@ def test_graph_round_trip(written):
         ["episode", "iterations", "mean_random", "total_reward", "total_time_s"]
     ].to_numpy(dtype=float)
     np.testing.assert_allclose(got, want)
+
+
+def _shown(v) -> str:
+    return f"{v:.10g}" if isinstance(v, float) else str(v)
+
+
+@pytest.mark.parametrize("kind", ["Intermediate", "Final", "Graph"])
+def test_sheets_print_readably(written, kind):
+    """Header row frozen; every used column at least as wide as its header and its values."""
+    _, paths = written
+    wb = load_workbook(paths[kind])
+    for ws in (wb.worksheets[0], wb.worksheets[-1]):
+        assert ws.freeze_panes == "A2"
+        for col in ws.iter_cols(min_row=1, max_row=min(ws.max_row, 23)):
+            letter = col[0].column_letter
+            shown = [_shown(c.value) for c in col if c.value is not None]
+            if shown:
+                longest = max(len(t) for t in shown)
+                width = ws.column_dimensions[letter].width
+                assert width >= min(longest, 38), (kind, letter, width, longest)
+
+
+@pytest.mark.parametrize(
+    ("kind", "header"), [("Intermediate", "Time"), ("Final", "Total Time"), ("Graph", "Total Time")]
+)
+def test_time_headers_state_their_unit(written, kind, header):
+    """The thesis's header text unchanged; its unit in the header cell's comment."""
+    _, paths = written
+    ws = load_workbook(paths[kind]).worksheets[0]
+    cell = next(c for c in ws[1] if c.value == header)
+    assert cell.comment is not None and cell.comment.text == UNIT_NOTES[header]
+    assert cell.comment.text.startswith(f"Unit: {TIME_UNIT}.")

@@ -5,8 +5,12 @@
   the greedy action per state, and the start/action/next-state sequences below.
 * ``Graph_<JOINT>_<phase>_<N>.xlsx`` — one sheet, a row per episode.
 
-States are angles in degrees. The MATLAB code leaks rows of longer earlier episodes into
-later sheets and once averages the wrong variable; those slips are not reproduced.
+States are angles in degrees. The thesis's headers are kept exactly; the unit of each time
+column is stated once, as a comment on its header cell (``UNIT_NOTES``, the README's units table),
+and the plots of the same numbers use the same unit (``TIME_UNIT``). Every sheet has its columns
+sized to their content and its header row frozen, so it prints and scrolls readably. The MATLAB
+code leaks rows of longer earlier episodes into later sheets and once averages the wrong
+variable; those slips are not reproduced.
 """
 
 from __future__ import annotations
@@ -15,6 +19,9 @@ from pathlib import Path
 
 import numpy as np
 from openpyxl import Workbook
+from openpyxl.cell import WriteOnlyCell
+from openpyxl.comments import Comment
+from openpyxl.utils import get_column_letter
 
 from biped_cli.atomic import atomic_path
 from biped_cli.learning.columns import PHYSICS_COLUMNS
@@ -36,6 +43,14 @@ PHYSICS_HEADERS = {
 }
 GRAPH_HEADERS = ("Episodes", "Iterations", "Mean Random", "Total Rewards", "Total Time")
 START_LABEL, ACTION_LABEL, NEXT_LABEL = "Start State :", "Action Taken :", "Next State :"
+TIME_UNIT = "s"  # the workbooks' time columns and every plot of them
+UNIT_NOTES = {
+    "Time": f"Unit: {TIME_UNIT}. Wall-clock time of our Python loop, cumulative within the "
+    "episode (not MATLAB's).",
+    "Total Time": f"Unit: {TIME_UNIT}. Wall-clock time of the episode's counted steps "
+    "(our Python loop, not MATLAB's).",
+}
+WIDTH_MIN, WIDTH_MAX = 6, 40  # characters; long texts wrap no further than this
 
 
 def final_headers(n_states: int, n_actions: int) -> list[str]:
@@ -77,6 +92,46 @@ def _floats(values) -> list:
     return [_num(v) for v in values]
 
 
+def _text(v) -> str:
+    """How wide a cell's value shows: floats as Excel's General format, ~10 digits."""
+    if v is None:
+        return ""
+    return f"{v:.10g}" if isinstance(v, float) else str(v)
+
+
+def _layout(ws, rows: list[list]) -> None:
+    """Freeze the header row and size every column to its content (call before any append)."""
+    ws.freeze_panes = "A2"
+    widths: dict[int, int] = {}
+    for row in rows:
+        for i, v in enumerate(row):
+            widths[i] = max(widths.get(i, 0), len(_text(v)))
+    for i, w in widths.items():
+        ws.column_dimensions[get_column_letter(i + 1)].width = min(
+            WIDTH_MAX, max(WIDTH_MIN, w + 2)
+        )
+
+
+def _header(ws, headers: list[str]) -> list:
+    """The header row, with the unit note on each time column's cell."""
+    cells = []
+    for h in headers:
+        cell = WriteOnlyCell(ws, value=h)
+        if h in UNIT_NOTES:
+            cell.comment = Comment(UNIT_NOTES[h], "biped")
+        cells.append(cell)
+    return cells
+
+
+def _sheet(wb: Workbook, title: str, headers: list[str], rows: list[list]) -> None:
+    """One sheet: header row (frozen, with unit notes), then ``rows``; columns fitted."""
+    ws = wb.create_sheet(title)
+    _layout(ws, [headers, *rows])
+    ws.append(_header(ws, headers))
+    for row in rows:
+        ws.append(row)
+
+
 def write_intermediate(records: RunRecords, path: Path) -> None:
     """One sheet per episode, a row per counted step; physics columns after the thesis's."""
     steps = records.steps
@@ -99,11 +154,23 @@ def write_intermediate(records: RunRecords, path: Path) -> None:
     }
     wb = Workbook(write_only=True)
     for ep in records.episodes["episode"]:
-        ws = wb.create_sheet(sheet_name(int(ep)))
-        ws.append(headers)
-        for row in by_episode.get(ep, []):
-            ws.append(_floats(row))
+        _sheet(wb, sheet_name(int(ep)), headers, [_floats(r) for r in by_episode.get(ep, [])])
     _save(wb, path)
+
+
+def _moves(g) -> list[list]:
+    """The rows below a Final sheet's table: every move of the episode, lined up.
+
+    One entry per move, the counted steps and then the uncounted goal move (App. D), so the
+    three sequences have the same length, Iterations + 1 when the episode reached its goal.
+    """
+    starts = g["state_deg"].tolist() if g is not None else []
+    taken = g["action"].astype(int).tolist() if g is not None else []
+    nexts = g["next_state_deg"].tolist() if g is not None else []
+    rows: list[list] = []
+    for label, values in ((START_LABEL, starts), (ACTION_LABEL, taken), (NEXT_LABEL, nexts)):
+        rows += [[], [label, ""], _floats(values)]
+    return rows
 
 
 def write_final(records: RunRecords, path: Path, actions: tuple[int, ...]) -> None:
@@ -115,11 +182,10 @@ def write_final(records: RunRecords, path: Path, actions: tuple[int, ...]) -> No
     groups = dict(tuple(steps.groupby("episode")))
     wb = Workbook(write_only=True)
     for i, ep in enumerate(episodes.itertuples(index=False)):
-        ws = wb.create_sheet(sheet_name(int(ep.episode)))
-        ws.append(headers)
         table = q[i]
         best = table.max(axis=1)
         greedy = action_values[np.argmax(table, axis=1)]
+        rows = []
         for s in range(n_states):
             head = (
                 _floats([int(ep.iterations), ep.mean_random, ep.total_reward, ep.total_time_s])
@@ -127,35 +193,20 @@ def write_final(records: RunRecords, path: Path, actions: tuple[int, ...]) -> No
                 else [None] * 4
             )
             tail = [int(a) for a in greedy] if s == 0 else []
-            ws.append(head + table[s].tolist() + [float(best[s])] + tail)
-        g = groups.get(ep.episode)
-        starts = g["state_deg"].tolist() if g is not None else []
-        taken = g.loc[g["counted"], "action"].astype(int).tolist() if g is not None else []
-        nexts = g["next_state_deg"].tolist() if g is not None else []
-        for label, values in ((START_LABEL, starts), (ACTION_LABEL, taken), (NEXT_LABEL, nexts)):
-            ws.append([])
-            ws.append([label, ""])
-            ws.append(values)
+            rows.append(head + table[s].tolist() + [float(best[s])] + tail)
+        _sheet(wb, sheet_name(int(ep.episode)), headers, rows + _moves(groups.get(ep.episode)))
     _save(wb, path)
 
 
 def write_graph(records: RunRecords, path: Path) -> None:
     """One sheet: a row per episode with its iterations, mean random, reward and time."""
+    cols = ["episode", "iterations", "mean_random", "total_reward", "total_time_s"]
+    rows = [
+        _floats([int(e), int(n), *rest])
+        for e, n, *rest in records.episodes[cols].itertuples(index=False)
+    ]
     wb = Workbook(write_only=True)
-    ws = wb.create_sheet("Graph")
-    ws.append(list(GRAPH_HEADERS))
-    for ep in records.episodes.itertuples(index=False):
-        ws.append(
-            _floats(
-                [
-                    int(ep.episode),
-                    int(ep.iterations),
-                    ep.mean_random,
-                    ep.total_reward,
-                    ep.total_time_s,
-                ]
-            )
-        )
+    _sheet(wb, "Graph", list(GRAPH_HEADERS), rows)
     _save(wb, path)
 
 
