@@ -49,7 +49,7 @@ def plot_gait(pattern: GaitPattern, path: str | os.PathLike[str]) -> Path:
         raise OutputError(f"cannot write gait plot to {path}: {exc}") from exc
     try:
         with os.fdopen(fd, "wb") as handle:
-            fig.savefig(handle, format="png", dpi=120)
+            fig.savefig(handle, format="png", dpi=150)
         os.replace(tmp_name, path)
     except BaseException as exc:
         Path(tmp_name).unlink(missing_ok=True)

@@ -1,14 +1,21 @@
-"""The three plots of every run (App. D), rendered from the episode records as PNG."""
+"""The three plots of every run (App. D), rendered from the episode records as PNG.
+
+Wall-clock times are plotted in the workbooks' unit (``TIME_UNIT``) on a log axis limited to the
+typical values (``time_axis``): one slow episode (a garbage collection, a busy machine) would
+otherwise squash every other point against zero on a linear axis.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from biped_cli.atomic import atomic_path
 from biped_cli.learning.records import RunRecords
+from biped_cli.outputs.workbooks import TIME_UNIT
 
 PLOT_FILES = {
     "iterations": "iterations.png",
@@ -17,11 +24,60 @@ PLOT_FILES = {
 }
 
 
-def save_figure(fig: Figure, path: Path, dpi: int = 110) -> None:
-    """Render ``fig`` with the Agg backend and write it atomically as PNG."""
+DPI = 150  # print quality; the report also writes every figure as SVG
+TYPICAL_PERCENTILES = (5, 95)
+TIME_SCALE_NOTE = (
+    f"time in {TIME_UNIT} on a log axis limited to the {TYPICAL_PERCENTILES[0]}th-"
+    f"{TYPICAL_PERCENTILES[1]}th percentiles of the plotted values (padded); values beyond it "
+    "are marked with triangles on the axis edge"
+)
+
+
+def save_figure(fig: Figure, path: Path, dpi: int = DPI, vector: bool = False) -> None:
+    """Render ``fig`` with Agg and write it atomically as PNG (and as SVG next to it)."""
     FigureCanvasAgg(fig)
     with atomic_path(path) as tmp:
         fig.savefig(tmp, format="png", dpi=dpi, bbox_inches="tight")
+    if vector:
+        with atomic_path(path.with_suffix(".svg")) as tmp:
+            fig.savefig(tmp, format="svg", bbox_inches="tight")
+
+
+def time_limits(values: np.ndarray) -> tuple[float, float] | None:
+    """Log-axis limits around the typical positive values: their percentile range, padded.
+
+    The padding (15 % of the range's decades each side, at least a factor of 1.4) keeps the
+    values between the percentiles inside the middle 80 % of the axis.
+    """
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v) & (v > 0)]
+    if not len(v):
+        return None
+    lo, hi = np.log10(np.percentile(v, TYPICAL_PERCENTILES))
+    pad = max(0.15 * (hi - lo), 0.15)
+    return 10 ** (lo - pad), 10 ** (hi + pad)
+
+
+def time_axis(ax, lines: list[tuple[np.ndarray, np.ndarray]], color: str = "k") -> None:
+    """Log y axis limited by ``time_limits`` of the lines' (x, y); outliers marked on its edge."""
+    limits = time_limits(np.concatenate([y for _, y in lines])) if lines else None
+    if limits is None:
+        return
+    ax.set_yscale("log")
+    ax.set_ylim(*limits)
+    for edge, marker, outside in ((limits[1], "^", np.greater), (limits[0], "v", np.less_equal)):
+        xs = np.concatenate([np.asarray(x)[outside(y, edge)] for x, y in lines])
+        if len(xs):
+            ax.scatter(
+                xs,
+                np.full(len(xs), edge),
+                marker=marker,
+                s=28,
+                color=color,
+                clip_on=False,
+                zorder=5,
+                label=f"{len(xs)} beyond the axis",
+            )
 
 
 def _axes(title: str, ylabel: str):
@@ -50,7 +106,10 @@ def write_plots(records: RunRecords, folder: Path, label: str) -> dict[str, Path
     ax.legend(loc="upper left", ncols=2)
     save_figure(fig, paths["random_reward"])
 
-    fig, ax = _axes(f"{label}: total time per episode", "Total time (ms)")
-    ax.plot(x, ep["total_time_s"] * 1e3, "o-", color="r", markersize=3, linewidth=1)
+    fig, ax = _axes(f"{label}: total time per episode", f"Total time ({TIME_UNIT}, log scale)")
+    t = ep["total_time_s"].to_numpy(dtype=float)
+    ax.plot(x, t, "o-", color="r", markersize=3, linewidth=1, label="total time")
+    time_axis(ax, [(x.to_numpy(), t)], color="r")
+    ax.legend(loc="upper right", fontsize=8)
     save_figure(fig, paths["total_time"])
     return paths

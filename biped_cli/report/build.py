@@ -1,8 +1,9 @@
 """`biped report`: the thesis's chapter 9 regenerated from saved run folders, beside the thesis.
 
 Reads only complete run folders (never trains) and writes into OUT:
-``figures/*.png`` (Figs 9.13-9.30 and the forgetting study), ``summary.xlsx`` (Tables 9.7-9.13,
-the comparison, the forgetting tests), ``report.md`` and a self-contained ``report.html``.
+``figures/*.png`` and ``*.svg`` (Figs 9.13-9.30 and the forgetting study), ``summary.xlsx``
+(Tables 9.7-9.13, the comparison, the forgetting tests), ``report.md`` and a self-contained
+``report.html``.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from biped_cli.config import Config
 from biped_cli.errors import BipedError
 from biped_cli.experiments.forgetting import StudyDesign
 from biped_cli.experiments.runfolder import ensure_writable
+from biped_cli.outputs.workbooks import TIME_UNIT
 from biped_cli.report.compare import Row, compare, thesis_values
 from biped_cli.report.data import ResultSet, load
 from biped_cli.report.doc import Block, Heading, Para, to_html, to_markdown
@@ -126,7 +128,7 @@ def build_report(
     fig_blocks.append(figs.random_values())
     fig_blocks += [figs.reward(j, p) for j in joints for p in ("learning", "execution")]
     fig_blocks.append(figs.combined("iterations", "9.29", "Iterations"))
-    fig_blocks.append(figs.combined("total_time_s", "9.30", "Total time (ms)", scale=1e3))
+    fig_blocks.append(figs.combined("total_time_s", "9.30", f"Total time ({TIME_UNIT})", time=True))
     fig_blocks = [f for f in fig_blocks if f is not None]
 
     rows = compare(rs)

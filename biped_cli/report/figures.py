@@ -2,7 +2,9 @@
 
 With several seeds every curve is the median over seeds with a shaded 95 % bootstrap band of
 that median; with one seed it is that run's line. One function per kind of figure, parametrized
-by joint and phase (joints are data).
+by joint and phase (joints are data). Time figures (9.16-9.21, 9.30) use the workbooks' unit on a
+log axis limited to the typical values, outliers marked on its edge (``outputs.plots.time_axis``);
+their captions say so. Every figure is written as PNG (150 dpi) and SVG.
 """
 
 from __future__ import annotations
@@ -13,7 +15,8 @@ import numpy as np
 from matplotlib.figure import Figure as MplFigure
 
 from biped_cli.experiments.forgetting import StudyDesign
-from biped_cli.outputs.plots import save_figure
+from biped_cli.outputs.plots import TIME_SCALE_NOTE, save_figure, time_axis
+from biped_cli.outputs.workbooks import TIME_UNIT
 from biped_cli.report.data import ResultSet, bootstrap_band
 from biped_cli.report.doc import Figure
 
@@ -43,16 +46,17 @@ ITER_FIGS = {"hip": "9.13", "knee": "9.14", "ankle": "9.15"}
 
 def band_line(
     ax, values: np.ndarray, label: str, color: str, scale: float = 1.0, style: str = "-"
-) -> None:
-    """Median over seeds (rows) as a line, its 95 % bootstrap band shaded."""
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """Median over seeds (rows) as a line, its 95 % bootstrap band shaded; the line's (x, y)."""
     if not len(values):
-        return
+        return None
     b = bootstrap_band(values * scale)
     x = np.arange(1, values.shape[1] + 1)
     n = f" (median of {b.n})" if b.n > 1 else ""
     ax.plot(x, b.median, style, color=color, linewidth=1.3, label=label + n)
     if b.n > 1:
         ax.fill_between(x, b.low, b.high, color=color, alpha=0.25, linewidth=0)
+    return x, b.median
 
 
 def _panels(count: int, title: str) -> tuple[MplFigure, list]:
@@ -76,7 +80,7 @@ class FigureWriter:
 
     def _save(self, fig: MplFigure, name: str, caption: str) -> Figure:
         rel = f"figures/{name}.png"
-        save_figure(fig, self.out / rel, dpi=90)
+        save_figure(fig, self.out / rel, vector=True)
         return Figure(rel, caption)
 
     def iterations(self, joint: str) -> Figure | None:
@@ -112,21 +116,18 @@ class FigureWriter:
         num = TIME_FIGS.get((joint, phase), "9.16-9.21")
         fig, axes = _panels(len(strides), f"{joint.capitalize()} {phase}: total time per episode")
         for ax, n in zip(axes, strides):
-            band_line(
-                ax,
-                self.rs.matrix(joint, phase, n, "total_time_s"),
-                "total time",
-                PHASE_COLOR[phase],
-                scale=1e3,
-            )
+            color = PHASE_COLOR[phase]
+            times = self.rs.matrix(joint, phase, n, "total_time_s")
+            line = band_line(ax, times, "total time", color)
+            time_axis(ax, [line] if line else [], color=color)
             ax.set_title(f"{n} strides")
             ax.set_xlabel("Episode")
-            ax.set_ylabel("Total time (ms)")
+            ax.set_ylabel(f"Total time ({TIME_UNIT})")
         return self._save(
             fig,
             f"fig_{num.replace('.', '_')}_{joint}_{phase}_time",
             f"Fig. {num} (ours): {joint} {phase}, total time vs episodes "
-            "(wall clock of our Python loop, not MATLAB's)",
+            f"(wall clock of our Python loop, not MATLAB's); {TIME_SCALE_NOTE}",
         )
 
     def random_values(self, strides: int = 200) -> Figure | None:
@@ -176,9 +177,9 @@ class FigureWriter:
         )
 
     def combined(
-        self, column: str, num: str, ylabel: str, scale: float = 1.0, strides: int = 200
+        self, column: str, num: str, ylabel: str, time: bool = False, strides: int = 200
     ) -> Figure | None:
-        """Figs 9.29 / 9.30: all joints, learning and execution side by side."""
+        """Figs 9.29 / 9.30: all joints, learning and execution side by side (9.30: ``time``)."""
         joints = list(self.rs.config.joints)
         if not any(
             strides in self.rs.strides(j, p) for j in joints for p in ("learning", "execution")
@@ -186,14 +187,12 @@ class FigureWriter:
             return None
         fig, axes = _panels(2, f"All joints, {strides} strides: {ylabel.lower()}")
         for ax, phase in zip(axes, ("learning", "execution")):
-            for j in joints:
-                band_line(
-                    ax,
-                    self.rs.matrix(j, phase, strides, column),
-                    j,
-                    JOINT_COLOR.get(j, "k"),
-                    scale=scale,
-                )
+            lines = [
+                band_line(ax, self.rs.matrix(j, phase, strides, column), j, JOINT_COLOR.get(j, "k"))
+                for j in joints
+            ]
+            if time:
+                time_axis(ax, [line for line in lines if line is not None])
             ax.set_title(phase)
             ax.set_xlabel("Episode")
             ax.set_ylabel(ylabel)
@@ -201,7 +200,8 @@ class FigureWriter:
         return self._save(
             fig,
             f"fig_{num.replace('.', '_')}_combined_{column}",
-            f"Fig. {num} (ours): {ylabel.lower()} of all joints, learning and execution",
+            f"Fig. {num} (ours): {ylabel.lower()} of all joints, learning and execution"
+            + (f"; {TIME_SCALE_NOTE}" if time else ""),
         )
 
     def forgetting(self, design: StudyDesign) -> Figure | None:
