@@ -1,16 +1,30 @@
 """Joint environments: one Gymnasium interface (``base``), two backends — the thesis's grid
-replica (``grid``) and the PyBullet biped balanced on one leg (``physics``). May import ``sim``,
-``vision``, ``config`` and the foundation modules; never ``learning`` or above.
+replica (``grid``) and the PyBullet biped balanced on one leg (``physics``), registered with
+Gymnasium on import (``registration``: ``gymnasium.make("biped/Joint-v0", joint="hip")``). May
+import ``sim``, ``vision``, ``config`` and the foundation modules; never ``learning`` or above.
 """
 
 from __future__ import annotations
 
+from pathlib import Path
+
+from biped_cli.config import resolve
 from biped_cli.envs.base import JointEnv, Move
 from biped_cli.envs.grid import GridJointEnv, grid_deg
+from biped_cli.envs.registration import env_id, register_envs
 
 BACKENDS = ("grid", "pybullet")
 
-__all__ = ["BACKENDS", "GridJointEnv", "JointEnv", "Move", "grid_deg", "make_env"]
+__all__ = [
+    "BACKENDS",
+    "GridJointEnv",
+    "JointEnv",
+    "Move",
+    "env_id",
+    "grid_deg",
+    "make_env",
+    "make_joint_env",
+]
 
 
 def make_env(
@@ -28,3 +42,18 @@ def make_env(
     from biped_cli.envs.physics import PyBulletJointEnv  # imports pybullet only when asked
 
     return PyBulletJointEnv(config, joint, fixed_deg=fixed_deg, leg=leg)
+
+
+def make_joint_env(
+    joint: str = "hip",
+    backend: str = "grid",
+    config: str | Path | None = None,
+    seed: int | None = None,
+    leg: str | None = None,
+) -> JointEnv:
+    """The Gymnasium entry point: ``joint``'s env from the thesis config (``config``: YAML)."""
+    run = {"backend": backend, "seed": seed, "leg": leg}
+    return make_env(resolve(None if config is None else Path(config), {"run": run}), joint)
+
+
+register_envs()

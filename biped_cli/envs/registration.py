@@ -1,0 +1,36 @@
+"""The joint environments under Gymnasium ids, so ``gymnasium.make`` builds them.
+
+Importing ``biped_cli.envs`` registers ``biped/Joint-v0`` (any joint the config names, chosen by
+``joint=``) and one id per thesis joint, ``biped/Hip-v0``, ``biped/Knee-v0``, ``biped/Ankle-v0``.
+``biped_cli.envs.make_joint_env`` builds them; its keyword arguments choose the backend (``grid``
+or ``pybullet``), a YAML config layered over the thesis defaults, the run seed and the leg;
+everything else comes from the config, as for a run::
+
+    import gymnasium, biped_cli.envs
+    env = gymnasium.make("biped/Joint-v0", joint="knee", backend="grid")
+
+``gymnasium.make("biped_cli.envs:biped/Hip-v0")`` imports the module itself first.
+"""
+
+from __future__ import annotations
+
+import gymnasium
+
+NAMESPACE = "biped"
+VERSION = 0
+THESIS_JOINTS = ("hip", "knee", "ankle")
+
+
+def env_id(joint: str | None = None) -> str:
+    """The Gymnasium id of ``joint``'s environment, or of the any-joint one for None."""
+    name = "Joint" if joint is None else joint.capitalize()
+    return f"{NAMESPACE}/{name}-v{VERSION}"
+
+
+def register_envs() -> None:
+    """Register the any-joint id and one id per thesis joint (again: a no-op)."""
+    entry = "biped_cli.envs:make_joint_env"  # by name: imported only when an env is made
+    ids = {env_id(): {}} | {env_id(j): {"joint": j} for j in THESIS_JOINTS}
+    for name, kwargs in ids.items():
+        if name not in gymnasium.registry:
+            gymnasium.register(id=name, entry_point=entry, kwargs=kwargs)
