@@ -1,4 +1,9 @@
-"""The options the commands share: each with its metavar, units, default and config key."""
+"""The options the commands share: each with its metavar, units, default and config key.
+
+Every option's help ends with its default: Typer's ``[default: ...]`` where the default is a
+value, else a bracket naming the config key and its embedded default, read from the config
+dataclasses (``DEFAULTS``) so the help cannot drift from them.
+"""
 
 from __future__ import annotations
 
@@ -6,6 +11,21 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+
+from biped_cli.config import Config
+
+DEFAULTS = Config()
+
+
+def from_config(key: str) -> str:
+    """``[config KEY, default VALUE]`` for a dotted key of the embedded thesis config."""
+    section, name = key.split(".")
+    value = getattr(getattr(DEFAULTS, section), name)
+    if isinstance(value, tuple):
+        shown = " ".join(f"{v:g}" for v in value)
+    else:
+        shown = f"'{value}'" if isinstance(value, str) else value
+    return f"[config {key}, default {shown}]"
 
 
 def opt(help: str, metavar: str | None = None, *names: str, **kw):
@@ -35,7 +55,7 @@ Strides = Annotated[
     ),
 ]
 Seed = Annotated[
-    int | None, opt("Seed of every random draw [config run.seed, default 0].", "S", min=0)
+    int | None, opt(f"Seed of every random draw {from_config('run.seed')}.", "S", min=0)
 ]
 ConfigFile = Annotated[
     Path | None,
@@ -43,7 +63,8 @@ ConfigFile = Annotated[
         "--config",
         "-c",
         metavar="FILE",
-        help="YAML config layered over the embedded thesis defaults (see configs/).",
+        help="YAML config layered over the embedded thesis defaults (see configs/) "
+        "[default: none, the embedded defaults alone].",
         show_default=False,
     ),
 ]
@@ -53,21 +74,23 @@ Store = Annotated[
 ]
 Backend = Annotated[
     str | None,
-    opt("grid (exact thesis replica) or pybullet (physics) [config run.backend].", "BACKEND"),
+    opt(f"grid (exact thesis replica) or pybullet (physics) {from_config('run.backend')}.",
+        "BACKEND"),
 ]
 SCENARIO_HELP = (
-    "Scenario key of the lookup store [config run.scenario, default 'default']. 'auto' detects "
-    "the ball with the torso camera and keys the tables by its position."
+    "Scenario key of the lookup store; 'auto' detects the ball with the torso camera and keys "
+    f"the tables by its position {from_config('run.scenario')}."
 )
-Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")]
+Quiet = Annotated[
+    bool, typer.Option("--quiet", "-q", help="No progress bar or summary [default: off].")
+]
 
 
 Ball = Annotated[
     tuple[float, float] | None,
     typer.Option(
         metavar="X Y",
-        help="Ball position on the ground, world metres "
-        "[config vision.ball_default_xy, default 1.5 0].",
+        help=f"Ball position on the ground, world metres {from_config('vision.ball_default_xy')}.",
         show_default=False,
     ),
 ]
@@ -88,6 +111,6 @@ TableStrides = Annotated[
 ReportOut = Annotated[
     Path | None,
     typer.Option(
-        "--out", metavar="DIR", help="Report folder (default: RESULTS/report).", show_default=False
+        "--out", metavar="DIR", help="Report folder [default: RESULTS/report].", show_default=False
     ),
 ]

@@ -24,6 +24,7 @@ from biped_cli.cli.options import (
     Store,
     Strides,
     TableStrides,
+    from_config,
     opt,
 )
 from biped_cli.config import dump_yaml, resolve
@@ -70,7 +71,7 @@ def _run_phase(phase: str, joint: str, strides: int, quiet: bool, config: Path |
             out.print(line)
 
 
-@app.command()
+@app.command(short_help="Learning phase: Q-learn a joint, store its table.")
 def learn(
     joint: Joint,
     strides: Strides = 200,
@@ -101,7 +102,7 @@ def learn(
     )
 
 
-@app.command()
+@app.command(short_help="Execution phase: follow a stored table.")
 def execute(
     joint: Joint,
     strides: Strides = 200,
@@ -136,20 +137,22 @@ def execute(
     )
 
 
-@app.command()
+@app.command(short_help="Find the ball in the camera's view or a photo.")
 def detect(
     ball: Ball = None,
     rotation: Rotation = 0.0,
-    scene: Annotated[Path | None, opt("Your own scene image instead of a rendered one.",
-                                       "PHOTO")] = None,
+    scene: Annotated[Path | None, opt("Your own scene image instead of a rendered one "
+                                       "[default: render the scene].", "PHOTO")] = None,
     reference: Annotated[Path | None, opt("Reference image of the ball [default: the "
                                            "shipped rendered one].", "BALL")] = None,
     detector: Annotated[str | None, opt("orb, sift, or surf where the installed OpenCV has "
-                                         "it [config vision.detector].", "NAME")] = None,
-    camera_height: Annotated[float | None, opt("Camera height above the ground (m), for "
-                                                "metres from a photo.", "M")] = None,
-    camera_pitch: Annotated[float | None, opt("Camera pitch below the horizon (deg), for "
-                                               "metres from a photo.", "DEG")] = None,
+                                         f"it {from_config('vision.detector')}.", "NAME")] = None,
+    camera_height: Annotated[float | None, opt(
+        "Camera height above the ground (m), for metres from a photo; without it the URDF's "
+        f"camera, else {from_config('vision.camera_height_m')}.", "M")] = None,
+    camera_pitch: Annotated[float | None, opt(
+        "Camera pitch below the horizon (deg), for metres from a photo; without it the URDF's "
+        f"camera, else {from_config('vision.camera_pitch_deg')}.", "DEG")] = None,
     config: ConfigFile = None,
     results: Results = Path("results"),
     quiet: Quiet = False,
@@ -181,7 +184,7 @@ def detect(
     out.print(f"wrote {folder}")
 
 
-@app.command()
+@app.command(short_help="Plot the thesis gait over one 0.8 s period.")
 def gait(
     out_file: Annotated[Path, typer.Option("--out", metavar="FILE", help="PNG to write.")] = Path(
         "results/gait_trajectory.png"
@@ -196,7 +199,7 @@ def gait(
     out.print(f"wrote {plot_gait(THESIS_GAIT, out_file)}")
 
 
-@app.command("config")
+@app.command("config", short_help="Print the resolved configuration as YAML.")
 def show_config(config: ConfigFile = None) -> None:
     """Print the resolved configuration as commented YAML (defaults < FILE)."""
     typer.echo(dump_yaml(_config(config)), nl=False)

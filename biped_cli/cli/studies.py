@@ -12,7 +12,7 @@ from biped_cli.cli.console import out, progress_bar
 from biped_cli.cli.options import Backend, ConfigFile, Quiet, ReportOut, Results
 
 
-@app.command()
+@app.command(short_help="Run the thesis's experiment grid, then the report.")
 def reproduce(
     seeds: Annotated[
         int, typer.Option(min=1, metavar="K", help="Seeds of the thesis grid (run.seed, +1, ...).")
@@ -33,7 +33,7 @@ def reproduce(
     jobs: Annotated[
         int | None,
         typer.Option(
-            min=1, metavar="N", help="Parallel workers (default: all cores).", show_default=False
+            min=1, metavar="N", help="Parallel workers [default: all cores].", show_default=False
         ),
     ] = None,
     engine: Annotated[
@@ -77,7 +77,7 @@ def reproduce(
             out.print(f"wrote {where}")
 
 
-@app.command("report")
+@app.command("report", short_help="Figures, tables, thesis comparison from saved runs.")
 def report_cmd(
     results: Results = Path("results"),
     report_dir: ReportOut = None,
