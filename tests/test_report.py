@@ -206,3 +206,14 @@ def test_forgetting_tests_cover_every_pair_scenario_and_measure(report):
     assert all(0 <= r[7] <= r[8] <= 1 for r in rows[1:])  # p <= Holm-adjusted p
     md = (report.out / REPORT_MD).read_text()
     assert "Significant differences:" in md and "Mann-Whitney" in md
+
+
+def test_report_reports_its_progress(report, tmp_path):
+    """``progress(done, total)`` from 0 to total, a step at a time, as the report is written."""
+    calls = []
+    config = resolve(None, {"run": {"backend": "grid"}})
+    results = report.out.parent
+    build_report(results, tmp_path / "again", config, progress=lambda d, n: calls.append((d, n)))
+    total = calls[0][1]
+    assert [d for d, _ in calls] == list(range(total + 1))
+    assert {n for _, n in calls} == {total}

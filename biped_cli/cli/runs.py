@@ -64,7 +64,7 @@ def _run_phase(phase: str, joint: str, strides: int, quiet: bool, config: Path |
         learn_hint=_learn_hint(),
     )
     total = strides * (2 * len(cfg.joints) if joint == "all" else 1)
-    with progress_bar(total, f"{joint} {phase}", quiet) as progress:
+    with progress_bar(total, f"{joint} {phase}", quiet, unit="episodes") as progress:
         seen, outcomes = run_in_scenario(cfg, req, progress, ball, rotation)
     if not quiet:
         for line in describe(seen, outcomes):

@@ -69,8 +69,9 @@ def reproduce(
         command=_command_line(),
     )
     where = report_dir or results / "report"
-    with progress_bar(None, "runs", quiet) as progress:
-        summary = run_sweep(cfg, opts, progress, where if report else None)
+    with progress_bar(None, "runs", quiet, unit="runs") as progress:
+        steps = (lambda d, n: progress(d, n, "report", "steps")) if progress else None
+        summary = run_sweep(cfg, opts, progress, where if report else None, None, steps)
     if not quiet:
         out.print(f"{summary.total} runs: {summary.ran} ran, {summary.skipped} already complete")
         if report:
@@ -90,7 +91,10 @@ def report_cmd(
     from biped_cli.report.data import backend_of_runs
 
     backend = backend or (None if config else backend_of_runs(results))
-    outcome = build_report(results, report_dir, _config(config, backend=backend))
+    with progress_bar(None, "report", quiet, unit="steps") as progress:
+        outcome = build_report(
+            results, report_dir, _config(config, backend=backend), progress=progress
+        )
     if not quiet:
         out.print(
             f"{outcome.runs} runs, {outcome.seeds} seed(s): {outcome.holds} of "

@@ -9,6 +9,7 @@ Reads only complete run folders (never trains) and writes into OUT:
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -99,17 +100,43 @@ def _comparison(rows: list[Row]) -> list[Block]:
 
 
 
-# size: the report's sections in reading order, one call each
+def _figure_specs(joints: list[str]) -> list[tuple[str, tuple, dict]]:
+    """Figs 9.13-9.30 in reading order: (``FigureWriter`` method, args, keyword args)."""
+    phases = ("learning", "execution")
+    specs = [("iterations", (j,), {}) for j in joints]
+    specs += [("total_time", (j, p), {}) for j in joints for p in phases]
+    specs.append(("random_values", (), {}))
+    specs += [("reward", (j, p), {}) for j in joints for p in phases]
+    specs.append(("combined", ("iterations", "9.29", "Iterations"), {}))
+    specs.append(
+        ("combined", ("total_time_s", "9.30", f"Total time ({TIME_UNIT})"), {"time": True})
+    )
+    return specs
+
+
+# size: the report's sections in reading order, one call each, a progress tick between them
 def build_report(
-    results: Path, out: Path | None, config: Config, design: StudyDesign | None = None
+    results: Path,
+    out: Path | None,
+    config: Config,
+    design: StudyDesign | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> ReportOutcome:
-    """Read the run folders under ``results`` and write the report into ``out``."""
+    """Read the run folders under ``results`` and write the report into ``out``.
+
+    ``progress(done, total)`` after each step: reading the runs, each figure, the tables, pages.
+    """
     results = Path(results)
+    specs = _figure_specs(list(config.joints))
+    # ticks: before and after reading, each figure, five tables and studies, the two pages
+    steps = iter(range(len(specs) + 9))
+    tick = (lambda: progress(next(steps), len(specs) + 8)) if progress else (lambda: None)
     if not results.is_dir():
         raise NoRunsError(
             f"results folder {results} does not exist; run `biped reproduce --results {results}` "
             "first, or pass the --results folder your runs went to"
         )
+    tick()
     rs = load(results, config, design)
     if not rs.seeds() and not any(
         rs.select(rs.design.joint, "learning", rs.design.episodes, v, s)
@@ -122,22 +149,25 @@ def build_report(
         )
     out = ensure_writable(Path(out) if out is not None else results / "report")
     figs = FigureWriter(rs, out)
-    joints = list(config.joints)
-    fig_blocks = [figs.iterations(j) for j in joints]
-    fig_blocks += [figs.total_time(j, p) for j in joints for p in ("learning", "execution")]
-    fig_blocks.append(figs.random_values())
-    fig_blocks += [figs.reward(j, p) for j in joints for p in ("learning", "execution")]
-    fig_blocks.append(figs.combined("iterations", "9.29", "Iterations"))
-    fig_blocks.append(figs.combined("total_time_s", "9.30", f"Total time ({TIME_UNIT})", time=True))
+    tick()
+    fig_blocks = []
+    for name, args, kwargs in specs:
+        fig_blocks.append(getattr(figs, name)(*args, **kwargs))
+        tick()
     fig_blocks = [f for f in fig_blocks if f is not None]
 
     rows = compare(rs)
+    tick()
     finals = final_data(rs)
     t913 = table_913(rs)
     thesis_913 = _thesis_913()
+    tick()
     study = forgetting_result(rs)
+    tick()
     fig_forget = figs.forgetting(rs.design)
+    tick()
     write_workbook(out / SUMMARY_XLSX, finals, t913, rows, study.tests, thesis_913)
+    tick()
 
     blocks: list[Block] = _intro(rs, rows) + _comparison(rows)
     blocks += [
@@ -152,7 +182,9 @@ def build_report(
     blocks += forgetting_blocks(rs, study, fig_forget)
 
     write_text(out / REPORT_MD, to_markdown(blocks))
+    tick()
     write_text(out / REPORT_HTML, to_html(blocks, "biped: the thesis reproduced", out))
+    tick()
     compared = [r for r in rows if r.holds is not None]
     n_figs = len(fig_blocks) + (fig_forget is not None)
     log.info(

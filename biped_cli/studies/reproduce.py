@@ -18,15 +18,17 @@ def reproduce(
     progress: Callable[[int, int], None] | None = None,
     report_out: Path | None = None,
     design: StudyDesign | None = None,
+    report_progress: Callable[[int, int], None] | None = None,
 ) -> SweepSummary:
     """Plan and run the sweep, then write the report into ``report_out`` (None: no report).
 
+    ``progress(done, total)`` after each run, ``report_progress`` after each step of the report.
     A rerun that ran nothing keeps a report that is newer than every run of the plan.
     """
     tasks = plan(config, opts, design)
     summary = execute_plan(tasks, opts.jobs, opts.engine, opts.command, progress)
     if report_out is not None and not (summary.ran == 0 and _report_is_fresh(tasks, report_out)):
-        build_report(opts.results, report_out, config, design)
+        build_report(opts.results, report_out, config, design, report_progress)
     return summary
 
 
