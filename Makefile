@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test lint bench configs clean wheel-check
+.PHONY: run test lint bench configs clean wheel-check screenshots
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -21,11 +21,15 @@ test: $(STAMP)
 	$(BIN)/python -m pytest
 
 lint: $(STAMP)
-	$(BIN)/ruff check biped_cli tests benchmarks urdf
+	$(BIN)/ruff check biped_cli tests benchmarks urdf docs
 
 ## bench: print the speed figures quoted in the README
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench.py
+
+## screenshots: regenerate docs/screenshots/ (needs libreoffice, pdftoppm and chromium)
+screenshots: $(STAMP)
+	$(BIN)/python docs/screenshots.py docs/screenshots
 
 ## configs: regenerate configs/thesis.yaml from the embedded defaults
 configs: $(STAMP)

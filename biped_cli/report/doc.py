@@ -119,7 +119,7 @@ def to_html(blocks: list[Block], title: str, root: Path) -> str:
         elif isinstance(b, Figure):
             data = base64.b64encode((root / b.path).read_bytes()).decode("ascii")
             body.append(
-                f'<figure><img alt="{html.escape(b.caption)}" '
+                f'<figure id="{Path(b.path).stem}"><img alt="{html.escape(b.caption)}" '
                 f'src="data:image/png;base64,{data}"><figcaption>{_inline(b.caption)}'
                 "</figcaption></figure>"
             )
