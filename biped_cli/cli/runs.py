@@ -25,6 +25,7 @@ from biped_cli.cli.options import (
     Strides,
     TableStrides,
     finite,
+    from_config,
     opt,
 )
 from biped_cli.config import dump_yaml, resolve
@@ -64,14 +65,14 @@ def _run_phase(phase: str, joint: str, strides: int, quiet: bool, config: Path |
         learn_hint=_learn_hint(),
     )
     total = strides * (2 * len(cfg.joints) if joint == "all" else 1)
-    with progress_bar(total, f"{joint} {phase}", quiet) as progress:
+    with progress_bar(total, f"{joint} {phase}", quiet, unit="episodes") as progress:
         seen, outcomes = run_in_scenario(cfg, req, progress, ball, rotation)
     if not quiet:
         for line in describe(seen, outcomes):
             out.print(line)
 
 
-@app.command()
+@app.command(short_help="Learning phase: Q-learn a joint, store its table.")
 def learn(
     joint: Joint,
     strides: Strides = 200,
@@ -102,7 +103,7 @@ def learn(
     )
 
 
-@app.command()
+@app.command(short_help="Execution phase: follow a stored table.")
 def execute(
     joint: Joint,
     strides: Strides = 200,
@@ -137,22 +138,22 @@ def execute(
     )
 
 
-@app.command()
+@app.command(short_help="Find the ball in the camera's view or a photo.")
 def detect(
     ball: Ball = None,
     rotation: Rotation = 0.0,
-    scene: Annotated[Path | None, opt("Your own scene image instead of a rendered one.",
-                                       "PHOTO")] = None,
+    scene: Annotated[Path | None, opt("Your own scene image instead of a rendered one "
+                                       "[default: render the scene].", "PHOTO")] = None,
     reference: Annotated[Path | None, opt("Reference image of the ball [default: the "
                                            "shipped rendered one].", "BALL")] = None,
     detector: Annotated[str | None, opt("orb, sift, or surf where the installed OpenCV has "
-                                         "it [config vision.detector].", "NAME")] = None,
+                                         f"it {from_config('vision.detector')}.", "NAME")] = None,
     camera_height: Annotated[float | None, opt(
-        "Camera height above the ground (m), for metres from a photo.", "M", callback=finite
-    )] = None,
+        "Camera height above the ground (m), for metres from a photo; without it the URDF's "
+        f"camera, else {from_config('vision.camera_height_m')}.", "M", callback=finite)] = None,
     camera_pitch: Annotated[float | None, opt(
-        "Camera pitch below the horizon (deg), for metres from a photo.", "DEG", callback=finite
-    )] = None,
+        "Camera pitch below the horizon (deg), for metres from a photo; without it the URDF's "
+        f"camera, else {from_config('vision.camera_pitch_deg')}.", "DEG", callback=finite)] = None,
     config: ConfigFile = None,
     results: Results = Path("results"),
     quiet: Quiet = False,
@@ -184,7 +185,7 @@ def detect(
     out.print(f"wrote {folder}")
 
 
-@app.command()
+@app.command(short_help="Plot the thesis gait over one 0.8 s period.")
 def gait(
     out_file: Annotated[Path, typer.Option("--out", metavar="FILE", help="PNG to write.")] = Path(
         "results/gait_trajectory.png"
@@ -199,7 +200,7 @@ def gait(
     out.print(f"wrote {plot_gait(THESIS_GAIT, out_file)}")
 
 
-@app.command("config")
+@app.command("config", short_help="Print the resolved configuration as YAML.")
 def show_config(config: ConfigFile = None) -> None:
     """Print the resolved configuration as commented YAML (defaults < FILE)."""
     typer.echo(dump_yaml(_config(config)), nl=False)

@@ -12,7 +12,7 @@ from biped_cli.cli.console import out, progress_bar
 from biped_cli.cli.options import Backend, ConfigFile, Quiet, ReportOut, Results
 
 
-@app.command()
+@app.command(short_help="Run the thesis's experiment grid, then the report.")
 def reproduce(
     seeds: Annotated[
         int, typer.Option(min=1, metavar="K", help="Seeds of the thesis grid (run.seed, +1, ...).")
@@ -33,7 +33,7 @@ def reproduce(
     jobs: Annotated[
         int | None,
         typer.Option(
-            min=1, metavar="N", help="Parallel workers (default: all cores).", show_default=False
+            min=1, metavar="N", help="Parallel workers [default: all cores].", show_default=False
         ),
     ] = None,
     engine: Annotated[
@@ -69,15 +69,16 @@ def reproduce(
         command=_command_line(),
     )
     where = report_dir or results / "report"
-    with progress_bar(None, "runs", quiet) as progress:
-        summary = run_sweep(cfg, opts, progress, where if report else None)
+    with progress_bar(None, "runs", quiet, unit="runs") as progress:
+        steps = (lambda d, n: progress(d, n, "report", "steps")) if progress else None
+        summary = run_sweep(cfg, opts, progress, where if report else None, None, steps)
     if not quiet:
         out.print(f"{summary.total} runs: {summary.ran} ran, {summary.skipped} already complete")
         if report:
             out.print(f"wrote {where}")
 
 
-@app.command("report")
+@app.command("report", short_help="Figures, tables, thesis comparison from saved runs.")
 def report_cmd(
     results: Results = Path("results"),
     report_dir: ReportOut = None,
@@ -90,7 +91,10 @@ def report_cmd(
     from biped_cli.report.data import backend_of_runs
 
     backend = backend or (None if config else backend_of_runs(results))
-    outcome = build_report(results, report_dir, _config(config, backend=backend))
+    with progress_bar(None, "report", quiet, unit="steps") as progress:
+        outcome = build_report(
+            results, report_dir, _config(config, backend=backend), progress=progress
+        )
     if not quiet:
         out.print(
             f"{outcome.runs} runs, {outcome.seeds} seed(s): {outcome.holds} of "

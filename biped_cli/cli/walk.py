@@ -9,13 +9,22 @@ import typer
 
 from biped_cli.cli.app import app
 from biped_cli.cli.console import err, out
-from biped_cli.cli.options import ConfigFile, Quiet, Results, Seed, Store, finite, opt
+from biped_cli.cli.options import (
+    ConfigFile,
+    Quiet,
+    Results,
+    Seed,
+    Store,
+    finite,
+    from_config,
+    opt,
+)
 from biped_cli.config import resolve
 
 WalkBall = Annotated[
     tuple[float, float],
     typer.Option(metavar="X Y", callback=finite, help="True ball centre on the ground, world "
-                 "metres (the robot stands at the origin facing +x)."),
+                 "metres (the robot stands at the origin facing +x) [required]."),
 ]
 
 
@@ -26,13 +35,20 @@ def walk(
     config: ConfigFile = None,
     results: Results = Path("results"),
     store: Store = None,
-    guide: Annotated[str | None, opt("sagittal or none [config walk.guide].", "GUIDE")] = None,
-    trajectory: Annotated[str | None, opt("tables (strides from the learned tables) or gait "
-                                          "(the continuous thesis gait) [config "
-                                          "walk.trajectory].", "KIND")] = None,
+    guide: Annotated[str | None, opt(
+        f"sagittal (a labelled planarizing guide) or none {from_config('walk.guide')}.",
+        "GUIDE")] = None,
+    trajectory: Annotated[str | None, opt(
+        "tables (strides from the learned tables) or gait (the continuous thesis gait, the "
+        f"ablation) {from_config('walk.trajectory')}.", "KIND")] = None,
     quiet: Quiet = False,
 ) -> None:
-    """See the ball, reuse or learn the tables, walk to it and stop in front of it."""
+    """Walk to the ball it sees on the learned tables, and stop.
+
+    See the ball with the torso camera, reuse or learn the tables of that scenario, walk to it
+    on the strides built from them (re-localizing it at every touchdown) and stop in front of
+    it (thesis 8.1 step 8). Exit codes: 0 reached, 20 fell, 21 ball lost, 22 unreachable.
+    """
     from biped_cli.cli.app import _command_line
     from biped_cli.experiments.walk import WalkRequest, raise_for, run_walk
 
