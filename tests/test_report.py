@@ -15,8 +15,9 @@ from biped_cli.experiments.forgetting import (
     run_measures,
     study_config,
 )
+from biped_cli.experiments.parallel import execute_plan
 from biped_cli.experiments.single import simulate
-from biped_cli.experiments.sweep import SweepOptions, execute_plan, plan
+from biped_cli.experiments.sweep import SweepOptions, plan
 from biped_cli.outputs.workbooks import final_headers
 from biped_cli.report.build import REPORT_HTML, REPORT_MD, SUMMARY_XLSX, NoRunsError, build_report
 from biped_cli.report.compare import printed_precision, thesis_values

@@ -12,8 +12,9 @@ import pandas as pd
 import pytest
 from conftest import ROOT
 
+from biped_cli.experiments.parallel import execute_plan
 from biped_cli.experiments.runfolder import read_run
-from biped_cli.experiments.sweep import STRIDES, SweepError, SweepOptions, execute_plan, plan
+from biped_cli.experiments.sweep import STRIDES, SweepError, SweepOptions, plan
 from biped_cli.learning.records import EPISODES_CSV, QTABLES_CSV, STEPS_CSV, TIMING_COLUMNS
 
 SMALL = dict(strides=(5, 10), joints=("hip", "knee"), workbooks="none")
@@ -23,7 +24,7 @@ SCRIPT = textwrap.dedent(
     """
     import sys, time
     from pathlib import Path
-    from biped_cli.experiments import sweep
+    from biped_cli.experiments import parallel, sweep
     from biped_cli.config import resolve
 
     slow = float(sys.argv[2])
@@ -35,7 +36,7 @@ SCRIPT = textwrap.dedent(
     cfg = resolve(None, {"run": {"backend": "grid"}})
     opts = sweep.SweepOptions(results=Path(sys.argv[1]), seeds=2, study="thesis", jobs=1,
                               strides=(5, 10), joints=("hip", "knee"), workbooks="none")
-    sweep.execute_plan(sweep.plan(cfg, opts), jobs=1)
+    parallel.execute_plan(sweep.plan(cfg, opts), jobs=1)
     """
 )
 

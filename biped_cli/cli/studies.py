@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from biped_cli.cli.app import _command_line, _config, app
-from biped_cli.cli.console import out, progress_bar
+from biped_cli.cli.console import err, out, progress_bar
 from biped_cli.cli.options import Backend, ConfigFile, Quiet, ReportOut, Results
 
 
@@ -43,6 +43,15 @@ def reproduce(
             help="loky (this machine) or ray (a Ray cluster; needs the cluster extra).",
         ),
     ] = "loky",
+    address: Annotated[
+        str | None,
+        typer.Option(
+            metavar="HOST:PORT",
+            help="The Ray cluster to run on with --engine ray (default: RAY_ADDRESS, else a "
+            "local Ray).",
+            show_default=False,
+        ),
+    ] = None,
     workbooks: Annotated[
         str,
         typer.Option(
@@ -65,16 +74,26 @@ def reproduce(
         study=study,
         jobs=jobs,
         engine=engine,
+        address=address,
         workbooks=workbooks,
         command=_command_line(),
     )
     where = report_dir or results / "report"
     with progress_bar(None, "runs", quiet) as progress:
         summary = run_sweep(cfg, opts, progress, where if report else None)
+    for failure in summary.failed:
+        err.print(f"biped: {failure.line()}", markup=False, highlight=False, soft_wrap=True)
     if not quiet:
-        out.print(f"{summary.total} runs: {summary.ran} ran, {summary.skipped} already complete")
-        if report:
+        failed = f", {len(summary.failed)} tasks failed" if summary.failed else ""
+        out.print(
+            f"{summary.total} runs: {summary.ran} ran, {summary.skipped} already complete{failed}"
+        )
+        if report and not summary.failed:
             out.print(f"wrote {where}")
+    if summary.failed:
+        if not quiet:
+            out.print("rerun the same command to retry the failed tasks")
+        raise typer.Exit(1)
 
 
 @app.command("report")

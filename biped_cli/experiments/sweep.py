@@ -1,4 +1,4 @@
-"""`biped reproduce`: the thesis's experiment grid and the forgetting study, run in parallel.
+"""The plan of `biped reproduce`: the thesis's experiment grid and the forgetting study as tasks.
 
 The grid (thesis 9.3.2, 9.3.3): joints hip, knee, ankle x strides 25, 50, 75, 100, 150, 200 x
 learning then execution, for K seeds. The forgetting study: learning runs of the three
@@ -8,15 +8,14 @@ Layout: every run of seed N goes to ``RESULTS/seed-NN/<run name>``. A task is a 
 runs that must happen in order (a joint's learning runs before its execution runs); each task
 owns its lookup store file, so parallel workers never write the same SQLite file. A rerun skips
 runs whose ``run.json`` says complete; the run writer is atomic, so an interrupted run has no
-folder and is simply run again.
+folder and is simply run again. ``parallel`` runs the tasks (loky here, or ``cluster`` on Ray).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import logging
-import os
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -29,12 +28,11 @@ log = logging.getLogger(__name__)
 
 STRIDES = (25, 50, 75, 100, 150, 200)
 WORKBOOK_CHOICES = ("all", "first", "none")
-ENGINES = ("loky", "ray")
 STUDIES = ("all", "thesis", "forgetting")
 
 
 class SweepError(BipedError):
-    """A sweep cannot start (bad option, missing optional engine)."""
+    """A sweep cannot start (bad option, missing optional engine, unreachable cluster)."""
 
 
 @dataclass(frozen=True)
@@ -73,19 +71,11 @@ class SweepOptions:
     study: str = "all"
     jobs: int | None = None
     engine: str = "loky"
+    address: str | None = None  # a Ray cluster's HOST:PORT (default: RAY_ADDRESS, else local)
     workbooks: str = "first"
     joints: tuple[str, ...] | None = None  # default: every joint of the config
     strides: tuple[int, ...] = STRIDES
     command: str = ""
-
-
-@dataclass(frozen=True)
-class SweepSummary:
-    """How many runs a sweep had, skipped (already complete) and ran."""
-
-    total: int
-    skipped: int
-    ran: int
 
 
 def seed_dir(results: Path, seed: int) -> Path:
@@ -183,24 +173,31 @@ def _run_one(spec: RunSpec, command: str) -> None:
     run(spec.config, req)
 
 
-def run_task(task: Task, command: str) -> int:
-    """Run a task's incomplete runs in order; returns how many runs it ran.
+def to_run(task: Task) -> tuple[bool, ...]:
+    """Which runs of a task still need running, in the task's order.
 
     A learning run counts as done only if its table is also in the task's store, so an
     execution run after a resume always finds the table it needs.
     """
-    ran = 0
+    todo = []
     for spec in task:
         done = spec.complete()
         if done and spec.phase == "learning" and not _store_has(spec):
             done = False
-        if not done:
+        todo.append(not done)
+    return tuple(todo)
+
+
+def run_task(task: Task, command: str, todo: Sequence[bool] | None = None) -> int:
+    """Run a task's incomplete runs (or those ``todo`` marks) in order; how many it ran."""
+    todo = to_run(task) if todo is None else todo
+    for spec, run in zip(task, todo):
+        if run:
             _run_one(spec, command)
-            ran += 1
-    return ran
+    return sum(todo)
 
 
-def _pending(tasks: Sequence[Task]) -> tuple[list[Task], int]:
+def pending(tasks: Sequence[Task]) -> tuple[list[Task], int]:
     """Tasks with at least one incomplete run, and the number of runs already complete."""
     todo, skipped = [], 0
     for task in tasks:
@@ -209,73 +206,3 @@ def _pending(tasks: Sequence[Task]) -> tuple[list[Task], int]:
         if not all(complete):
             todo.append(task)
     return todo, skipped
-
-
-def _engine(name: str) -> str:
-    """The joblib backend of an ``--engine``: loky here, or Ray's (registered when installed)."""
-    if name not in ENGINES:
-        raise SweepError(f"--engine must be one of {', '.join(ENGINES)}, got {name!r}")
-    if name == "ray":
-        try:
-            from ray.util.joblib import register_ray
-        except ImportError:
-            raise SweepError(
-                "--engine ray needs Ray; install it with `pip install 'biped[cluster]'`"
-            ) from None
-        register_ray()
-    return name
-
-
-def _results(tasks: Sequence[Task], jobs: int, engine: str, command: str) -> Iterator[int]:
-    """Run tasks through joblib, yielding each task's run count as it finishes."""
-    import joblib
-
-    if jobs == 1 and engine == "loky":
-        for task in tasks:  # in-process: no worker start-up, plain tracebacks
-            yield run_task(task, command)
-        return
-    calls = [joblib.delayed(run_task)(task, command) for task in tasks]
-    with joblib.parallel_config(backend=engine):
-        if engine == "loky":
-            yield from joblib.Parallel(n_jobs=jobs, return_as="generator_unordered")(calls)
-            return
-        # Ray's joblib backend returns lists only: run in rounds so the progress bar moves
-        step = 4 * jobs
-        for i in range(0, len(calls), step):
-            yield from joblib.Parallel(n_jobs=jobs)(calls[i : i + step])
-
-
-def default_jobs() -> int:
-    """All the cores this process may use."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # not on Linux
-        return max(1, os.cpu_count() or 1)
-
-
-def execute_plan(
-    tasks: Sequence[Task],
-    jobs: int | None = None,
-    engine: str = "loky",
-    command: str = "",
-    progress: Callable[[int, int], None] | None = None,
-) -> SweepSummary:
-    """Run every incomplete run of ``tasks``; ``progress(done, total)`` after each task."""
-    eng = _engine(engine)
-    jobs = jobs or default_jobs()
-    if jobs < 1:
-        raise SweepError(f"--jobs must be >= 1, got {jobs}")
-    total = sum(len(t) for t in tasks)
-    todo, skipped = _pending(tasks)
-    log.info("sweep: %d runs, %d already complete, %d tasks to run", total, skipped, len(todo))
-    done = skipped
-    if progress:
-        progress(done, total)
-    ran = 0
-    for count in _results(todo, jobs, eng, command):
-        ran += count
-        # a learning run redone because its table was missing was counted as skipped too
-        done = min(total, done + count)
-        if progress:
-            progress(done, total)
-    return SweepSummary(total=total, skipped=total - ran, ran=ran)

@@ -18,7 +18,8 @@ import numpy as np
 
 from biped_cli.atomic import write_text
 from biped_cli.config import resolve
-from biped_cli.experiments.sweep import SweepOptions, execute_plan, plan
+from biped_cli.experiments.parallel import execute_plan
+from biped_cli.experiments.sweep import SweepOptions, plan
 from biped_cli.report.data import ResultSet, load
 
 SEEDS = 3

@@ -7,8 +7,9 @@ from pathlib import Path
 
 from biped_cli.config import Config
 from biped_cli.experiments.forgetting import StudyDesign
+from biped_cli.experiments.parallel import SweepSummary, execute_plan
 from biped_cli.experiments.runfolder import RUN_JSON
-from biped_cli.experiments.sweep import SweepOptions, SweepSummary, Task, execute_plan, plan
+from biped_cli.experiments.sweep import SweepOptions, Task, plan
 from biped_cli.report.build import REPORT_HTML, build_report
 
 
@@ -21,10 +22,15 @@ def reproduce(
 ) -> SweepSummary:
     """Plan and run the sweep, then write the report into ``report_out`` (None: no report).
 
-    A rerun that ran nothing keeps a report that is newer than every run of the plan.
+    A rerun that ran nothing keeps a report that is newer than every run of the plan. A sweep
+    in which a task failed writes no report (its summary lists the failures; rerun it).
     """
     tasks = plan(config, opts, design)
-    summary = execute_plan(tasks, opts.jobs, opts.engine, opts.command, progress)
+    summary = execute_plan(
+        tasks, opts.jobs, opts.engine, opts.command, progress, address=opts.address
+    )
+    if summary.failed:
+        return summary
     if report_out is not None and not (summary.ran == 0 and _report_is_fresh(tasks, report_out)):
         build_report(opts.results, report_out, config, design)
     return summary

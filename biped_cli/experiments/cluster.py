@@ -1,0 +1,230 @@
+"""The Ray engine: a sweep's tasks on a Ray cluster whose nodes share no disk with the driver.
+
+A task runs where Ray places it, into a temporary results folder and lookup store on that
+node, seeded with the tables its pending runs need from the driver's store. It sends back its
+finished run folders (every file as bytes) and the tables it learned, through Ray's object
+store. Only the driver writes under ``--results`` and into the stores: each run's folder
+atomically, then its table, in the task's order — so an interrupted driver leaves exactly the
+states a local run would, and a rerun resumes the same way. A task that fails (an error on its
+node, or the node lost) is reported with its node and one line; the other tasks go on.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import tempfile
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from biped_cli.atomic import atomic_dir
+from biped_cli.experiments.runfolder import RUN_JSON, ensure_writable
+from biped_cli.experiments.single import store_key
+from biped_cli.experiments.sweep import RunSpec, SweepError, Task, run_task, to_run
+from biped_cli.learning.lookup import LookupTable
+from biped_cli.learning.store import LookupStore
+
+log = logging.getLogger(__name__)
+
+Files = dict[str, bytes]  # a run folder: path relative to the folder -> contents
+
+
+@dataclass(frozen=True)
+class TaskFailure:
+    """A task that did not finish: its first pending run, where it ran, the one-line error."""
+
+    run: str
+    node: str
+    error: str
+    runs: int  # how many of its runs were pending (none of them was written)
+
+    def line(self) -> str:
+        """``task <run> failed on <node>: <error>``."""
+        return f"task {self.run} failed on {self.node}: {self.error}"
+
+
+@dataclass(frozen=True)
+class TaskOutcome:
+    """How many runs a task ran, or why it failed."""
+
+    ran: int
+    failure: TaskFailure | None = None
+
+
+@dataclass(frozen=True)
+class Shipped:
+    """What a task sends back to the driver: its run folders and learned tables, by run index."""
+
+    folders: tuple[tuple[int, Files], ...]
+    tables: tuple[tuple[int, LookupTable], ...]
+
+
+def pack(folder: Path) -> Files:
+    """Every file under ``folder`` as bytes, keyed by its path relative to ``folder``."""
+    folder = Path(folder)
+    return {
+        p.relative_to(folder).as_posix(): p.read_bytes()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file()
+    }
+
+
+def unpack(files: Files, target: Path) -> None:
+    """Write ``files`` as the folder ``target``, atomically (whole or not at all)."""
+    ensure_writable(Path(target).parent)
+    with atomic_dir(target) as tmp:
+        for rel, data in files.items():
+            path = tmp / rel
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_bytes(data)
+
+
+def _one_line(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    first = text[0] if text else ""
+    return first if first.startswith(type(exc).__name__) else f"{type(exc).__name__}: {first}"
+
+
+def _node() -> str:
+    import ray
+
+    ctx = ray.get_runtime_context()
+    return f"node {ray.util.get_node_ip_address()} ({ctx.get_node_id()[:8]})"
+
+
+def _local(task: Task, where: Path) -> Task:
+    """The task with its folders and store moved under ``where`` (node-local)."""
+    return tuple(
+        dataclasses.replace(s, results=where / "results", store=where / "lookup.sqlite")
+        for s in task
+    )
+
+
+def _driver_paths(files: Files, spec: RunSpec, local: RunSpec) -> Files:
+    """run.json with the node's temporary folder and store replaced by the driver's."""
+    text = files[RUN_JSON].decode("utf-8")
+    for node_path, driver_path in ((local.results, spec.results), (local.store, spec.store)):
+        text = text.replace(str(node_path), str(driver_path))
+    return {**files, RUN_JSON: text.encode("utf-8")}
+
+
+def _table(spec: RunSpec) -> LookupTable:
+    """The table a spec's learning run stored (it is there: the run or ``to_run`` checked)."""
+    found = LookupStore(spec.store).find(store_key(spec.config, spec.joint), spec.strides)
+    if found is None:
+        raise SweepError(f"no table of {spec.folder.name} in {spec.store}")
+    return found[1]
+
+
+def run_shipped(
+    task: Task, todo: Sequence[bool], tables: Sequence[tuple[int, LookupTable]], command: str
+) -> Shipped:
+    """On a node: run a task's pending runs in a temporary folder and return what they made."""
+    with tempfile.TemporaryDirectory(prefix="biped-task-") as tmp:
+        local = _local(task, Path(tmp))
+        for i, table in tables:  # what the pending execution runs follow
+            spec = local[i]
+            key = store_key(spec.config, spec.joint)
+            LookupStore(spec.store).save(
+                key, spec.strides, table, spec.config.run.seed, str(task[i].folder)
+            )
+        run_task(local, command, todo)
+        ran = [i for i, run in enumerate(todo) if run]
+        folders = tuple((i, _driver_paths(pack(local[i].folder), task[i], local[i])) for i in ran)
+        learned = tuple((i, _table(local[i])) for i in ran if local[i].phase == "learning")
+    return Shipped(folders=folders, tables=learned)
+
+
+def _on_node(task: Task, todo, tables, command: str) -> Shipped | TaskFailure:
+    """The Ray task: ``run_shipped``, with an error turned into a failure naming the node."""
+    try:
+        return run_shipped(task, todo, tables, command)
+    except Exception as exc:  # reported on the driver; the rest of the sweep goes on
+        return TaskFailure(_first_run(task, todo), _node(), _one_line(exc), sum(todo))
+
+
+def _first_run(task: Task, todo: Sequence[bool]) -> str:
+    return next(s.folder.name for s, run in zip(task, todo) if run)
+
+
+def tables_to_ship(task: Task, todo: Sequence[bool]) -> list[tuple[int, LookupTable]]:
+    """The driver's tables of a task's done learning runs, when an execution run is pending."""
+    if not any(run and s.phase == "execution" for s, run in zip(task, todo)):
+        return []
+    return [
+        (i, _table(spec))
+        for i, (spec, run) in enumerate(zip(task, todo))
+        if spec.phase == "learning" and not run
+    ]
+
+
+def write_back(task: Task, shipped: Shipped) -> None:
+    """On the driver: each shipped run's folder (atomically), then its table, in task order."""
+    tables = dict(shipped.tables)
+    for i, files in shipped.folders:
+        spec = task[i]
+        unpack(files, spec.folder)
+        if i in tables:
+            key = store_key(spec.config, spec.joint)
+            LookupStore(spec.store).save(
+                key, spec.strides, tables[i], spec.config.run.seed, str(spec.folder)
+            )
+
+
+def _ray():
+    try:
+        import ray
+    except ImportError:
+        raise SweepError(
+            "--engine ray needs Ray; install it with `pip install 'biped[cluster]'`"
+        ) from None
+    return ray
+
+
+def _connect(ray, address: str | None, jobs: int | None) -> bool:
+    """Join the cluster at ``address`` (None: RAY_ADDRESS, else a new local Ray); True if new."""
+    if ray.is_initialized():
+        return False
+    local = {"num_cpus": jobs} if address is None and jobs else {}
+    try:
+        ray.init(address=address, include_dashboard=False, log_to_driver=False, **local)
+    except (ConnectionError, ValueError, RuntimeError) as exc:
+        raise SweepError(f"cannot join the Ray cluster at {address}: {_one_line(exc)}") from None
+    return True
+
+
+# size: the driver's loop (submit within the limit, wait, write back, report) reads best whole
+def ray_outcomes(
+    tasks: Sequence[Task], jobs: int | None, command: str, address: str | None
+) -> Iterator[TaskOutcome]:
+    """Run tasks on Ray, at most ``jobs`` at once (None: as many as the cluster takes)."""
+    if not tasks:
+        return
+    ray = _ray()
+    started = _connect(ray, address, jobs)
+    remote = ray.remote(num_cpus=1, max_retries=0)(_on_node)
+    queue, running = list(tasks), {}
+    limit = jobs or len(tasks)
+    try:
+        while queue or running:
+            while queue and len(running) < limit:
+                task = queue.pop(0)
+                todo = to_run(task)
+                ref = remote.remote(task, todo, tables_to_ship(task, todo), command)
+                running[ref] = (task, todo)
+            (ref,), _ = ray.wait(list(running), num_returns=1)
+            task, todo = running.pop(ref)
+            try:
+                result = ray.get(ref)
+            except ray.exceptions.RayError as exc:  # the node or its worker was lost
+                run = _first_run(task, todo)
+                result = TaskFailure(run, "a lost node", _one_line(exc), sum(todo))
+            if isinstance(result, TaskFailure):
+                yield TaskOutcome(ran=0, failure=result)
+                continue
+            write_back(task, result)
+            yield TaskOutcome(ran=sum(todo))
+    finally:
+        if started:
+            ray.shutdown()

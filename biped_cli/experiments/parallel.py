@@ -1,0 +1,96 @@
+"""A sweep's tasks run in parallel: the engine (loky on this machine, or Ray), progress, summary.
+
+loky workers share this machine's disk and write their run folders and stores directly. Ray
+tasks may run on other machines, so ``cluster`` ships their folders back and the driver writes
+them. Either way a rerun runs only what is incomplete, and a task that failed is simply rerun.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+
+from biped_cli.experiments.cluster import TaskFailure, TaskOutcome, ray_outcomes
+from biped_cli.experiments.sweep import SweepError, Task, pending, run_task
+
+log = logging.getLogger(__name__)
+
+ENGINES = ("loky", "ray")
+
+
+@dataclass(frozen=True)
+class SweepSummary:
+    """How many runs a sweep had, skipped (already complete) and ran; the tasks that failed."""
+
+    total: int
+    skipped: int
+    ran: int
+    failed: tuple[TaskFailure, ...] = ()
+
+
+def default_jobs() -> int:
+    """All the cores this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _loky_outcomes(tasks: Sequence[Task], jobs: int, command: str) -> Iterator[TaskOutcome]:
+    """Run tasks in loky worker processes, yielding each task's outcome as it finishes."""
+    import joblib
+
+    if jobs == 1:
+        for task in tasks:  # in-process: no worker start-up, plain tracebacks
+            yield TaskOutcome(ran=run_task(task, command))
+        return
+    calls = [joblib.delayed(run_task)(task, command) for task in tasks]
+    for ran in joblib.Parallel(n_jobs=jobs, return_as="generator_unordered")(calls):
+        yield TaskOutcome(ran=ran)
+
+
+def execute_plan(
+    tasks: Sequence[Task],
+    jobs: int | None = None,
+    engine: str = "loky",
+    command: str = "",
+    progress: Callable[[int, int], None] | None = None,
+    address: str | None = None,
+) -> SweepSummary:
+    """Run every incomplete run of ``tasks``; ``progress(done, total)`` after each task.
+
+    ``address`` is a Ray cluster's HOST:PORT for ``engine="ray"`` (None: ``RAY_ADDRESS`` if
+    set, else a local Ray). A Ray task that fails is logged and listed in the summary; the
+    others go on.
+    """
+    if engine not in ENGINES:
+        raise SweepError(f"--engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+    if jobs is not None and jobs < 1:
+        raise SweepError(f"--jobs must be >= 1, got {jobs}")
+    if address and engine != "ray":
+        raise SweepError("--address needs --engine ray")
+    total = sum(len(t) for t in tasks)
+    todo, skipped = pending(tasks)
+    log.info("sweep: %d runs, %d already complete, %d tasks to run", total, skipped, len(todo))
+    if engine == "ray":
+        outcomes = ray_outcomes(todo, jobs, command, address)
+    else:
+        outcomes = _loky_outcomes(todo, jobs or default_jobs(), command)
+    done, ran, failed = skipped, 0, []
+    if progress:
+        progress(done, total)
+    for outcome in outcomes:
+        ran += outcome.ran
+        if outcome.failure:
+            failed.append(outcome.failure)
+            log.warning("%s", outcome.failure.line())
+        # a learning run redone because its table was missing was counted as skipped too
+        done = min(total, done + outcome.ran)
+        if progress:
+            progress(done, total)
+    failed_runs = sum(f.runs for f in failed)
+    return SweepSummary(
+        total=total, skipped=total - ran - failed_runs, ran=ran, failed=tuple(failed)
+    )
