@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test lint bench configs clean wheel-check
+.PHONY: run test test-cluster lint bench bench-cluster configs clean wheel-check
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,12 +20,22 @@ run: $(STAMP)
 test: $(STAMP)
 	$(BIN)/python -m pytest
 
+## test-cluster: add the cluster extra (Ray) and run the two-node Ray cluster test (root, unshare)
+test-cluster: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[test,cluster]'
+	$(BIN)/python -m pytest -m cluster
+
 lint: $(STAMP)
 	$(BIN)/ruff check biped_cli tests benchmarks urdf
 
 ## bench: print the speed figures quoted in the README
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench.py
+
+## bench-cluster: the sweep's wall time with loky and with a 2-node Ray cluster on this machine
+bench-cluster: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[test,cluster]'
+	$(BIN)/python benchmarks/bench_cluster.py
 
 ## configs: regenerate configs/thesis.yaml from the embedded defaults
 configs: $(STAMP)

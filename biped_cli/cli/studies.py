@@ -79,10 +79,12 @@ def reproduce(
         command=_command_line(),
     )
     where = report_dir or results / "report"
+
+    def failure(f) -> None:  # as it happens: the sweep goes on
+        err.print(f"biped: {f.line()}", markup=False, highlight=False, soft_wrap=True)
+
     with progress_bar(None, "runs", quiet) as progress:
-        summary = run_sweep(cfg, opts, progress, where if report else None)
-    for failure in summary.failed:
-        err.print(f"biped: {failure.line()}", markup=False, highlight=False, soft_wrap=True)
+        summary = run_sweep(cfg, opts, progress, where if report else None, on_failure=failure)
     if not quiet:
         failed = f", {len(summary.failed)} tasks failed" if summary.failed else ""
         out.print(

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+import os
+import re
 import tempfile
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -80,10 +82,22 @@ def unpack(files: Files, target: Path) -> None:
             path.write_bytes(data)
 
 
+_NODE_IN_ERROR = re.compile(r"Node IP: ([^,\s]+), node ID: ([0-9a-f]+)")
+
+
 def _one_line(exc: BaseException) -> str:
-    text = str(exc).strip().splitlines()
-    first = text[0] if text else ""
-    return first if first.startswith(type(exc).__name__) else f"{type(exc).__name__}: {first}"
+    """The error's class and first sentence (Ray's messages go on with advice for its CLI)."""
+    lines = str(exc).strip().splitlines()
+    first = lines[0].split(". ")[0].rstrip(".") if lines else ""
+    name = type(exc).__name__
+    return first if first.startswith(name) else f"{name}: {first}"
+
+
+def _lost(task: Task, todo: Sequence[bool], exc: BaseException) -> TaskFailure:
+    """A task whose node (or worker, or result) was lost, with the node when Ray names it."""
+    found = _NODE_IN_ERROR.search(str(exc))
+    node = f"node {found[1]} ({found[2][:8]}), lost" if found else "a lost node"
+    return TaskFailure(_first_run(task, todo), node, _one_line(exc), sum(todo))
 
 
 def _node() -> str:
@@ -172,7 +186,10 @@ def write_back(task: Task, shipped: Shipped) -> None:
             )
 
 
-def _ray():
+def _ray(local: bool):
+    """Ray, imported; a local one keeps to loopback (nothing else is to join it)."""
+    if local:  # read once, when Ray is first imported; otherwise Ray picks the outward address
+        os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
     try:
         import ray
     except ImportError:
@@ -201,7 +218,7 @@ def ray_outcomes(
     """Run tasks on Ray, at most ``jobs`` at once (None: as many as the cluster takes)."""
     if not tasks:
         return
-    ray = _ray()
+    ray = _ray(local=address is None and not os.environ.get("RAY_ADDRESS"))
     started = _connect(ray, address, jobs)
     remote = ray.remote(num_cpus=1, max_retries=0)(_on_node)
     queue, running = list(tasks), {}
@@ -217,9 +234,8 @@ def ray_outcomes(
             task, todo = running.pop(ref)
             try:
                 result = ray.get(ref)
-            except ray.exceptions.RayError as exc:  # the node or its worker was lost
-                run = _first_run(task, todo)
-                result = TaskFailure(run, "a lost node", _one_line(exc), sum(todo))
+            except ray.exceptions.RayError as exc:  # the node, its worker or the result lost
+                result = _lost(task, todo, exc)
             if isinstance(result, TaskFailure):
                 yield TaskOutcome(ran=0, failure=result)
                 continue

@@ -58,12 +58,13 @@ def execute_plan(
     command: str = "",
     progress: Callable[[int, int], None] | None = None,
     address: str | None = None,
+    on_failure: Callable[[TaskFailure], None] | None = None,
 ) -> SweepSummary:
     """Run every incomplete run of ``tasks``; ``progress(done, total)`` after each task.
 
     ``address`` is a Ray cluster's HOST:PORT for ``engine="ray"`` (None: ``RAY_ADDRESS`` if
-    set, else a local Ray). A Ray task that fails is logged and listed in the summary; the
-    others go on.
+    set, else a local Ray). A Ray task that fails goes to ``on_failure`` as it happens and
+    into the summary; the others go on.
     """
     if engine not in ENGINES:
         raise SweepError(f"--engine must be one of {', '.join(ENGINES)}, got {engine!r}")
@@ -85,7 +86,9 @@ def execute_plan(
         ran += outcome.ran
         if outcome.failure:
             failed.append(outcome.failure)
-            log.warning("%s", outcome.failure.line())
+            log.info("%s", outcome.failure.line())
+            if on_failure:
+                on_failure(outcome.failure)
         # a learning run redone because its table was missing was counted as skipped too
         done = min(total, done + outcome.ran)
         if progress:

@@ -6,6 +6,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from biped_cli.config import Config
+from biped_cli.experiments.cluster import TaskFailure
 from biped_cli.experiments.forgetting import StudyDesign
 from biped_cli.experiments.parallel import SweepSummary, execute_plan
 from biped_cli.experiments.runfolder import RUN_JSON
@@ -19,6 +20,7 @@ def reproduce(
     progress: Callable[[int, int], None] | None = None,
     report_out: Path | None = None,
     design: StudyDesign | None = None,
+    on_failure: Callable[[TaskFailure], None] | None = None,
 ) -> SweepSummary:
     """Plan and run the sweep, then write the report into ``report_out`` (None: no report).
 
@@ -27,7 +29,7 @@ def reproduce(
     """
     tasks = plan(config, opts, design)
     summary = execute_plan(
-        tasks, opts.jobs, opts.engine, opts.command, progress, address=opts.address
+        tasks, opts.jobs, opts.engine, opts.command, progress, opts.address, on_failure
     )
     if summary.failed:
         return summary
