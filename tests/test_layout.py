@@ -120,6 +120,21 @@ def test_only_sim_client_imports_pybullet():
     assert set(users) == {"biped_cli.sim.client"}
 
 
+#: What vision's pure functions may use from outside the package.
+VISION_EXTERNAL = {"numpy", "cv2", "scipy", "__future__", "dataclasses", "math", "time",
+                   "pathlib", "typing"}
+
+
+@pytest.mark.parametrize("path", sorted((PKG / "vision").glob("*.py")), ids=lambda p: p.name)
+def test_vision_uses_only_numpy_opencv_and_scipy(path):
+    for node in ast.walk(ast.parse(path.read_text())):
+        names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                 else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+        for name in names:
+            if not name.startswith("biped_cli"):
+                assert name.split(".")[0] in VISION_EXTERNAL, f"{path.name} imports {name}"
+
+
 @pytest.mark.parametrize("path", sorted(PKG.rglob("*.py")), ids=lambda p: module_name(p))
 def test_modules_and_functions_stay_small(path):
     text = path.read_text()
