@@ -7,6 +7,7 @@ minute per trajectory; without PYTHONPATH a worktree runs the editable install's
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import tempfile
 from pathlib import Path
@@ -21,10 +22,19 @@ START_TOE_M = 0.15  # ankles at x = 0, the sole reaches 0.15 m ahead
 
 
 def main() -> None:
-    base = resolve(None, {"run": {"scenario": "bench"}})
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--offset", type=float, default=0.0,
+                        help="shift every distance by this (m): a grid to calibrate on")
+    parser.add_argument("--aim", type=float, default=None,
+                        help="the stop's aim (m): walk.stop_aim_tables_m / stop_aim_gait_m")
+    parser.add_argument("--trajectory", choices=("tables", "gait", "both"), default="both")
+    args = parser.parse_args()
+    aims = {} if args.aim is None else {"stop_aim_tables_m": args.aim, "stop_aim_gait_m": args.aim}
+    base = resolve(None, {"run": {"scenario": "bench"}, "walk": aims})
     store = Path(tempfile.mkdtemp()) / "lookup.sqlite"
     r = base.vision.ball_radius_m
-    for kind in ("tables", "gait"):
+    kinds = ("tables", "gait") if args.trajectory == "both" else (args.trajectory,)
+    for kind in kinds:
         cfg = dataclasses.replace(base, walk=dataclasses.replace(base.walk, trajectory=kind))
         ref, slip, _ = reference(cfg, store)
         lo, hi = cfg.walk.stop_band_m
@@ -33,7 +43,7 @@ def main() -> None:
               "| ball moved (m) | wall (s) |")
         print("|---|---|---|---|---|---|---|---|---|")
         gaps, ok, falls, touched = [], 0, 0, 0
-        for k, d in enumerate(np.linspace(0.8, 3.0, 20)):
+        for k, d in enumerate(np.linspace(0.8, 3.0, 20) + args.offset):
             y = (-0.1, -0.05, 0.0, 0.05, 0.1)[k % 5]
             x = START_TOE_M + d + r
             res = walk(cfg, ref, (x, y), x, slip)  # aims at the true ball: no vision error

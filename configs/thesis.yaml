@@ -160,3 +160,5 @@ walk:
   lost_after_misses: 2  # the ball is lost after this many touchdowns in a row at which it should be in view but is not found [our choice (measured, docs/walk.md)]
   gif_fps: 4.0  # frames per simulated second in walk.gif (0: no GIF) [our choice (measured, docs/walk.md)]
   gif_size_px: [240, 180]  # size of each walk.gif panel (px) [our choice (measured, docs/walk.md)]
+  stop_aim_tables_m: 0.16  # tables trajectory: the gap (m) the stop decision aims for, the band's middle less the stops' mean bias [calibrated: 0.175 - 0.014 on the grid D + 0.03 (docs/walk.md)]
+  stop_aim_gait_m: 0.115  # gait trajectory: the gap (m) the stop decision aims for, the band's middle less the stops' mean bias [calibrated: 0.175 - 0.060 on the grid D + 0.03 (docs/walk.md)]

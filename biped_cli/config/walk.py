@@ -94,6 +94,13 @@ class WalkConfig:
     gif_fps: float = _f(4.0, "frames per simulated second in walk.gif (0: no GIF)")
     gif_size_px: tuple[int, int] = _f((240, 180), "size of each walk.gif panel (px)")
 
+    stop_aim_tables_m: float = _f(
+        0.16, "tables trajectory: the gap (m) the stop decision aims for, the band's middle less "
+        "the stops' mean bias", "calibrated: 0.175 - 0.014 on the grid D + 0.03 (docs/walk.md)")
+    stop_aim_gait_m: float = _f(
+        0.115, "gait trajectory: the gap (m) the stop decision aims for, the band's middle less "
+        "the stops' mean bias", "calibrated: 0.175 - 0.060 on the grid D + 0.03 (docs/walk.md)")
+
     def validate(self) -> list[str]:
         """Human-readable problems with these settings (empty when fine)."""
         problems = []
@@ -123,6 +130,11 @@ class WalkConfig:
         if not all(16 <= v <= 1280 for v in self.gif_size_px):
             problems.append(f"walk.gif_size_px must be 16..1280 px each, got {self.gif_size_px}")
         return problems
+
+    @property
+    def aim_gap_m(self) -> float:
+        """The gap the stop decision aims for (m), by trajectory."""
+        return self.stop_aim_tables_m if self.trajectory == "tables" else self.stop_aim_gait_m
 
     @property
     def band_centre_m(self) -> float:

@@ -124,7 +124,7 @@ class WalkController:
         foot = self.w.link_position(f"{landed}_foot")
         rec.foot_xy_m = (self.w.ankle_x(landed), float(foot[1]))
         if self.target is not None:
-            rec.est_distance_m = self.target + self.cfg.band_centre_m - self.odo.toe_x
+            rec.est_distance_m = self.target + self.cfg.aim_gap_m - self.odo.toe_x
         rec.true_distance_m = self._true_gap()
         self.step_index += 1
         self.pause_s, self.hip_cap = 0.0, None
@@ -160,7 +160,7 @@ class WalkController:
         if self.target is None:
             return False
         reach = self.odo.toe_x + self.odo.typical_step(self.cfg.default_step_m)
-        return reach + self.cfg.swing_overshoot_m > self.target + self.cfg.band_centre_m
+        return reach + self.cfg.swing_overshoot_m > self.target + self.cfg.aim_gap_m
 
     # ---------------------------------------------------------------- the loop
     def sense(self) -> dict:

@@ -62,13 +62,13 @@ class Watch:
         pitch = self.world.torso_pitch()[0]
         leg = tuple(q[f"{landed.leg}_{j}"] for j in ("hip_pitch", "knee_pitch", "ankle_pitch"))
         hip_x, hip_z = hip_estimate(self.world, ctl.odo.ankle[landed.leg], pitch, leg)
-        guess = ctl.target + self.cfg.band_centre_m + self.radius
+        guess = ctl.target + self.cfg.aim_gap_m + self.radius
         look = self.eyes.look(t, hip_x, hip_z, pitch, guess)
         landed.ball_found = look.found
         if look.found:
             self.misses = 0
-            ctl.target = look.ball_x_est_m - self.radius - self.cfg.band_centre_m
-            landed.est_distance_m = ctl.target + self.cfg.band_centre_m - ctl.odo.toe_x
+            ctl.target = look.ball_x_est_m - self.radius - self.cfg.aim_gap_m
+            landed.est_distance_m = ctl.target + self.cfg.aim_gap_m - ctl.odo.toe_x
         elif look.expected_in_view:
             self.misses += 1
             if self.misses >= self.cfg.lost_after_misses:
@@ -92,7 +92,7 @@ def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
     with WalkWorld(config.physics, motors(config), cfg.guide == "sagittal") as world:
         if ball_xy_m is not None:
             world.add_ball(float(ball_xy_m[0]), float(ball_xy_m[1]), radius, cfg.ball_mass_kg)
-        target = None if seen_ball_x_m is None else seen_ball_x_m - radius - cfg.band_centre_m
+        target = None if seen_ball_x_m is None else seen_ball_x_m - radius - cfg.aim_gap_m
         ctl = WalkController(world, ref, cfg, target, slip_m)
         ctl.ball_radius_m = radius
         ctl.max_steps = max_steps
