@@ -24,9 +24,19 @@ def reproduce(
         str,
         typer.Option(
             metavar="STUDY",
-            help="all, thesis (the chapter-9 grid) or forgetting (the agent variants).",
+            help="all (thesis + forgetting), thesis (the chapter-9 grid), forgetting (the "
+            "agent variants) or walk (chapter 8: biped walk over 20 ball positions x seeds x "
+            "tables/gait; not in all: ~2 min per seed on 2 cores).",
         ),
     ] = "all",
+    walk_positions: Annotated[
+        int | None,
+        typer.Option(
+            min=1, max=20, metavar="N",
+            help="The walk study's N nearest ball positions [default: all 20].",
+            show_default=False,
+        ),
+    ] = None,
     backend: Backend = None,
     config: ConfigFile = None,
     results: Results = Path("results"),
@@ -62,7 +72,10 @@ def reproduce(
     report_dir: ReportOut = None,
     quiet: Quiet = False,
 ) -> None:
-    """Run the thesis's grid (3 joints x 6 stride counts x learning, execution) and the report."""
+    """Run the thesis's grid (3 joints x 6 stride counts x learning, execution) and the report.
+
+    --study walk runs the chapter-8 walks instead (README "The walk").
+    """
     from biped_cli.experiments.sweep import SweepOptions
     from biped_cli.studies.reproduce import reproduce as run_sweep
 
@@ -76,6 +89,7 @@ def reproduce(
         engine=engine,
         address=address,
         workbooks=workbooks,
+        walk_positions=walk_positions,
         command=_command_line(),
     )
     where = report_dir or results / "report"
@@ -117,7 +131,9 @@ def report_cmd(
         outcome = build_report(
             results, report_dir, _config(config, backend=backend), progress=progress
         )
-    if not quiet:
+    if not quiet and outcome.walks and not outcome.runs:
+        out.print(f"{outcome.walks} walks, no chapter-9 runs: the walk section only")
+    elif not quiet:
         out.print(
             f"{outcome.runs} runs, {outcome.seeds} seed(s): {outcome.holds} of "
             f"{outcome.compared} thesis values hold; {outcome.figures} figures"

@@ -25,7 +25,7 @@ from biped_cli.experiments.runfolder import RUN_JSON, ensure_writable
 from biped_cli.experiments.single import store_key
 from biped_cli.experiments.sweep import RunSpec, SweepError, Task, run_task, to_run
 from biped_cli.learning.lookup import LookupTable
-from biped_cli.learning.store import LookupStore
+from biped_cli.learning.store import Key, LookupStore
 
 log = logging.getLogger(__name__)
 
@@ -54,12 +54,17 @@ class TaskOutcome:
     failure: TaskFailure | None = None
 
 
+# a learned table as the store keeps it: key, strides, seed, table
+Entry = tuple[Key, int, int, LookupTable]
+
+
 @dataclass(frozen=True)
 class Shipped:
-    """What a task sends back to the driver: its run folders and learned tables, by run index."""
+    """What a task sends back to the driver, by run index: the folders each run wrote (named
+    relative to its results folder) and the tables it learned."""
 
-    folders: tuple[tuple[int, Files], ...]
-    tables: tuple[tuple[int, LookupTable], ...]
+    folders: tuple[tuple[int, str, Files], ...]
+    tables: tuple[tuple[int, tuple[Entry, ...]], ...]
 
 
 def pack(folder: Path) -> Files:
@@ -117,6 +122,8 @@ def _local(task: Task, where: Path) -> Task:
 
 def _driver_paths(files: Files, spec: RunSpec, local: RunSpec) -> Files:
     """run.json with the node's temporary folder and store replaced by the driver's."""
+    if RUN_JSON not in files:  # a walk's sighting folder
+        return files
     text = files[RUN_JSON].decode("utf-8")
     for node_path, driver_path in ((local.results, spec.results), (local.store, spec.store)):
         text = text.replace(str(node_path), str(driver_path))
@@ -129,6 +136,28 @@ def _table(spec: RunSpec) -> LookupTable:
     if found is None:
         raise SweepError(f"no table of {spec.folder.name} in {spec.store}")
     return found[1]
+
+
+def _learned(spec: RunSpec) -> tuple[Entry, ...]:
+    """The tables a run put in its (node-local) store: a learning run's one, a walk's all."""
+    if spec.phase == "learning":
+        return ((store_key(spec.config, spec.joint), spec.strides, spec.config.run.seed,
+                 _table(spec)),)
+    if spec.phase != "walk":
+        return ()
+    store, entries = LookupStore(spec.store), []
+    for row in store.keys():
+        key = Key(row["scenario"], row["joint"], row["leg"], row["fingerprint"])
+        found = store.find(key, row["strides"], row["seed"])
+        entries.append((key, row["strides"], row["seed"], found[1]))
+    return tuple(entries)
+
+
+def _packed(spec: RunSpec, local: RunSpec) -> tuple[tuple[str, Files], ...]:
+    """The folders a run wrote on the node, named relative to its results folder."""
+    return tuple((out.relative_to(local.results).as_posix(),
+                  _driver_paths(pack(out), spec, local))
+                 for out in local.outputs if out.is_dir())
 
 
 def run_shipped(
@@ -145,8 +174,9 @@ def run_shipped(
             )
         run_task(local, command, todo)
         ran = [i for i, run in enumerate(todo) if run]
-        folders = tuple((i, _driver_paths(pack(local[i].folder), task[i], local[i])) for i in ran)
-        learned = tuple((i, _table(local[i])) for i in ran if local[i].phase == "learning")
+        folders = tuple((i, name, files) for i in ran
+                        for name, files in _packed(task[i], local[i]))
+        learned = tuple((i, _learned(local[i])) for i in ran)
     return Shipped(folders=folders, tables=learned)
 
 
@@ -174,16 +204,17 @@ def tables_to_ship(task: Task, todo: Sequence[bool]) -> list[tuple[int, LookupTa
 
 
 def write_back(task: Task, shipped: Shipped) -> None:
-    """On the driver: each shipped run's folder (atomically), then its table, in task order."""
+    """On the driver: each shipped run's folders (atomically), then its tables, in task order."""
+    folders: dict[int, list[tuple[str, Files]]] = {}
+    for i, name, files in shipped.folders:
+        folders.setdefault(i, []).append((name, files))
     tables = dict(shipped.tables)
-    for i, files in shipped.folders:
+    for i in sorted(set(folders) | set(tables)):
         spec = task[i]
-        unpack(files, spec.folder)
-        if i in tables:
-            key = store_key(spec.config, spec.joint)
-            LookupStore(spec.store).save(
-                key, spec.strides, tables[i], spec.config.run.seed, str(spec.folder)
-            )
+        for name, files in folders.get(i, ()):
+            unpack(files, spec.results / name)
+        for key, strides, seed, table in tables.get(i, ()):
+            LookupStore(spec.store).save(key, strides, table, seed, str(spec.folder))
 
 
 def _ray(local: bool):

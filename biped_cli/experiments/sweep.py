@@ -28,7 +28,7 @@ log = logging.getLogger(__name__)
 
 STRIDES = (25, 50, 75, 100, 150, 200)
 WORKBOOK_CHOICES = ("all", "first", "none")
-STUDIES = ("all", "thesis", "forgetting")
+STUDIES = ("all", "thesis", "forgetting", "walk")  # all: thesis + forgetting (walks are slow)
 
 
 class SweepError(BipedError):
@@ -52,12 +52,19 @@ class RunSpec:
         """The run folder this spec writes (named as ``biped learn`` names it)."""
         return self.results / run_name(self.config, self.joint, self.phase, self.strides)
 
+    @property
+    def outputs(self) -> tuple[Path, ...]:
+        """Every folder the run writes (its run folder)."""
+        return (self.folder,)
+
     def complete(self) -> bool:
         """True when the folder's run.json says the run finished."""
         info = read_run(self.folder)
         return bool(info) and info.get("status") == "complete"
 
 
+# A task's specs are RunSpecs, or a walk study's ``walkstudy.WalkSpec``s (phase "walk"), which
+# answer the same: config, phase, results, store, folder, outputs, complete().
 Task = tuple[RunSpec, ...]
 
 
@@ -75,6 +82,7 @@ class SweepOptions:
     workbooks: str = "first"
     joints: tuple[str, ...] | None = None  # default: every joint of the config
     strides: tuple[int, ...] = STRIDES
+    walk_positions: int | None = None  # the walk study's N nearest positions (None: all 20)
     command: str = ""
 
 
@@ -138,6 +146,12 @@ def plan(config: Config, opts: SweepOptions, design: StudyDesign | None = None) 
         tasks += thesis_tasks(config, opts)
     if opts.study in ("all", "forgetting"):
         tasks += forgetting_tasks(config, opts, design or StudyDesign())
+    if opts.study == "walk":
+        from biped_cli.experiments.walkstudy import walk_tasks  # the walk's stack only when asked
+
+        seeded = [(_with_seed(config, s), seed_dir(opts.results, s))
+                  for s in seeds_of(config, opts.seeds)]
+        tasks += walk_tasks(seeded, opts.walk_positions)
     seen: set[Path] = set()
     unique = []
     for task in tasks:
@@ -159,7 +173,10 @@ def _store_has(spec: RunSpec) -> bool:
     return found is not None
 
 
-def _run_one(spec: RunSpec, command: str) -> None:
+def _run_one(spec, command: str) -> None:
+    if spec.phase == "walk":  # a walk study's WalkSpec
+        spec.run(command)
+        return
     from biped_cli.experiments.dispatch import run
     from biped_cli.experiments.request import RunRequest
 

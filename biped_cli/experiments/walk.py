@@ -88,7 +88,7 @@ def _unreachable(config: Config, xy) -> str | None:
 
 
 def folder_name(config: Config, xy) -> str:
-    """``walk-<trajectory>-<guide>-x<X>-y<Y>-s<seed>-<hash of the config>``."""
+    """``walk-<trajectory>-<guide>-x<X>-y<Y>-s<seed>-<hash of the config as asked>``."""
     digest = hashlib.sha256(dump_yaml(config).encode()).hexdigest()[:8]
     w = config.walk
     return f"walk-{w.trajectory}-{w.guide}-x{xy[0]:.2f}-y{xy[1]:.2f}-s{config.run.seed}-{digest}"
@@ -136,6 +136,8 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
     req = dataclasses.replace(req, ball_xy=xy)
     results = ensure_writable(req.results)
     started, timings = now(), {}
+    # named by what was asked (the scenario comes from the sighting), so a plan knows it
+    folder = results / folder_name(config, xy)
     config, info = see(config, req, timings)
     w = config.walk
     info.update(guide=w.guide, trajectory=w.trajectory, ball_xy_m=list(xy), phase="none",
@@ -157,7 +159,6 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
                       reference_bgr=load_reference(config.vision))
         timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
         info.update(_walk_info(result), **metrics.summary(result, ref))
-    folder = results / folder_name(config, xy)
     with atomic_dir(folder) as tmp:
         t0 = time.perf_counter()
         label = {"guide": w.guide, "trajectory": w.trajectory, "phase": info["phase"]}

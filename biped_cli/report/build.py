@@ -33,7 +33,7 @@ from biped_cli.report.tables import (
     table_913,
     write_workbook,
 )
-from biped_cli.report.walk import walk_blocks
+from biped_cli.report.walk import has_walks, load_walks, walk_blocks
 
 log = logging.getLogger(__name__)
 
@@ -54,6 +54,7 @@ class ReportOutcome:
     holds: int
     compared: int
     figures: int
+    walks: int = 0  # walk folders, when the report is chapter 8 only
 
 
 def _thesis_913() -> dict[str, list[int]]:
@@ -99,6 +100,18 @@ def _comparison(rows: list[Row]) -> list[Block]:
     ]
 
 
+def _walks_only(results: Path, out: Path | None) -> ReportOutcome:
+    """The report of a results folder that holds walks and no chapter-9 runs."""
+    out = ensure_writable(Path(out) if out is not None else results / "report")
+    blocks = [
+        Heading("biped: the walks of chapter 8", 1),
+        Para(f"{results} holds walks and no chapter-9 runs, so this report is the walk "
+             "section only (`biped reproduce --study thesis` adds chapter 9)."),
+        *walk_blocks(results, out),
+    ]
+    write_text(out / REPORT_MD, to_markdown(blocks))
+    write_text(out / REPORT_HTML, to_html(blocks, "biped: the walks of chapter 8", out))
+    return ReportOutcome(out, 0, 0, 0, 0, 1, walks=len(load_walks(results)))
 
 
 def _figure_specs(joints: list[str]) -> list[tuple[str, tuple, dict]]:
@@ -144,6 +157,8 @@ def build_report(
         for v in rs.design.variants
         for s in rs.design.scenarios
     ):
+        if has_walks(results):  # `biped reproduce --study walk` alone: chapter 8 only
+            return _walks_only(results, out)
         raise NoRunsError(
             f"no complete runs of this configuration (backend {config.run.backend}) under "
             f"{results}; run `biped reproduce --results {results}` first"

@@ -37,6 +37,11 @@ def load_walks(results: Path) -> list[dict]:
     return walks
 
 
+def has_walks(results: Path) -> bool:
+    """True when ``results`` holds a walk the chapter-8 section reports (sagittal guide)."""
+    return any(w.get("guide") == "sagittal" for w in load_walks(results))
+
+
 def _row(kind: str, runs: list[dict], band) -> tuple[str, ...]:
     walked = [r for r in runs if r.get("strides")]
     gaps = np.array([r["stop_gap_m"] for r in walked if r["outcome"] == "reached"])
@@ -109,7 +114,9 @@ def walk_blocks(results: Path, out: Path) -> list[Block]:
         Heading("Chapter 8: the walk to the ball"),
         Para("Measured walks of `biped walk` on the sagittal guide (a labelled aid: it holds "
              "roll, yaw and sideways motion). `tables`: strides built from the learned lookup "
-             "tables; `gait`: the continuous thesis gait they quantise (the ablation)."),
+             "tables; `gait`: the continuous thesis gait they quantise (the ablation). "
+             f"{len(walks)} walks: {len({tuple(w['ball_xy_m']) for w in walks})} ball "
+             f"positions, {len({w.get('seed') for w in walks})} seed(s)."),
         _verdicts(tables, band),
         Table(header, rows, "Tables against the continuous gait: the tables' strides are the "
               "gait quantised to the thesis grids, so what they add is measured here."),

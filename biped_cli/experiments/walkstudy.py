@@ -1,0 +1,91 @@
+"""The walk study of ``biped reproduce --study walk``: walks over ball positions x seeds x
+trajectories, planned as sweep tasks (thesis 8.1 step 8, 10.1).
+
+The grid: 20 gaps D from the leading toe (0.15 m ahead of the ankles) to the ball's surface,
+evenly 0.8-3.0 m (the ball's centre rounded to the cm), laterals -0.1, -0.05, 0, +0.05,
++0.1 m in turn (the grid of ``benchmarks/walk_positions.py``, which aims at the true ball;
+here the camera sees it).
+Nearest first, so ``--walk-positions N`` takes the N nearest.
+
+One task per (seed, position): the walk on the tables' strides, then the one on the
+continuous gait. Each task owns its lookup store (``seed-NN/lookup-walk-x<X>-y<Y>.sqlite``),
+where the tables walk learns its segment tables (grid backend, about half a second) or finds
+them. Folders: ``seed-NN/walk-<trajectory>-<guide>-x<X>-y<Y>-s<seed>-<hash>`` and the
+sighting's ``seed-NN/detect-ball-...``: seed, trajectory and position are in every name, so
+no two walks share a folder. A walk whose folder exists is complete (it appears whole).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from biped_cli.config import Config, validate
+from biped_cli.experiments.runfolder import read_run
+from biped_cli.experiments.scenario import detection_folder
+from biped_cli.experiments.walk import WalkRequest, folder_name, run_walk
+
+START_TOE_M = 0.15  # the sole reaches 0.15 m ahead of the ankles, which stand at x = 0
+GAPS_M = tuple(float(d) for d in np.linspace(0.8, 3.0, 20))
+LATERALS_M = (-0.1, -0.05, 0.0, 0.05, 0.1)
+TRAJECTORIES = ("tables", "gait")
+
+
+def positions(ball_radius_m: float, n: int | None = None) -> tuple[tuple[float, float], ...]:
+    """The study's ball centres (x, y) in world metres, nearest first; the first ``n``."""
+    grid = tuple(
+        (round(START_TOE_M + d + ball_radius_m, 2), LATERALS_M[k % len(LATERALS_M)])
+        for k, d in enumerate(GAPS_M)
+    )
+    return grid if n is None else grid[:n]
+
+
+@dataclass(frozen=True)
+class WalkSpec:
+    """One walk of a study: its config (seed, trajectory), the ball, its folder and store."""
+
+    config: Config
+    ball_xy: tuple[float, float]
+    results: Path
+    store: Path
+    phase: str = "walk"
+
+    @property
+    def folder(self) -> Path:
+        """The walk's run folder (named as ``biped walk`` names it)."""
+        return self.results / folder_name(self.config, self.ball_xy)
+
+    @property
+    def outputs(self) -> tuple[Path, ...]:
+        """Every folder the walk writes: its run folder and its sighting's."""
+        return self.folder, detection_folder(self.results, self.config.vision, self.ball_xy)
+
+    def complete(self) -> bool:
+        """True when the walk's folder is there (it is written whole, whatever the outcome)."""
+        info = read_run(self.folder)
+        return bool(info) and "outcome" in info
+
+    def run(self, command: str) -> None:
+        """Walk; an outcome other than reached is a result here, not an error."""
+        req = WalkRequest(self.ball_xy, self.results, self.store, command or "biped reproduce")
+        run_walk(self.config, req)
+
+
+def _with(config: Config, trajectory: str) -> Config:
+    walk = dataclasses.replace(config.walk, trajectory=trajectory)
+    return validate(dataclasses.replace(config, walk=walk))
+
+
+def walk_tasks(seeded: list[tuple[Config, Path]], n_positions: int | None = None,
+               trajectories: tuple[str, ...] = TRAJECTORIES) -> list[tuple[WalkSpec, ...]]:
+    """One task per (seed, position) of ``seeded`` (each seed's config and its folder)."""
+    tasks = []
+    for config, where in seeded:
+        for x, y in positions(config.vision.ball_radius_m, n_positions):
+            store = where / f"lookup-walk-x{x:.2f}-y{y:.2f}.sqlite"
+            tasks.append(tuple(WalkSpec(_with(config, kind), (x, y), where, store)
+                               for kind in trajectories))
+    return tasks
