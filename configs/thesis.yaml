@@ -158,5 +158,8 @@ walk:
   look_size_px: [320, 240]  # torso-camera frame size of a look at a near ball (px); renders 4x faster than the full size [our choice (measured, docs/walk.md)]
   look_full_size_beyond_m: 2.0  # a ball estimated farther than this (m) is looked at in the full vision.image_width x image_height [our choice (measured, docs/walk.md)]
   lost_after_misses: 2  # the ball is lost after this many touchdowns in a row at which it should be in view but is not found [our choice (measured, docs/walk.md)]
+  kick: false  # after a reached stop, step the trailing leg through into the ball and report how far it rolled (locomotion.kick) [thesis 8.1: kick if possible]
+  kick_through_m: 0.08  # the kicking toe aims this far past the ball's seen near surface (m) [our choice (measured, docs/walk.md)]
+  kick_roll_max_s: 4.0  # after the kick, watch the ball roll at most this long (s) [our choice (measured, docs/walk.md)]
   gif_fps: 4.0  # frames per simulated second in walk.gif (0: no GIF) [our choice (measured, docs/walk.md)]
   gif_size_px: [240, 180]  # size of each walk.gif panel (px) [our choice (measured, docs/walk.md)]

@@ -41,6 +41,10 @@ def walk(
     trajectory: Annotated[str | None, opt(
         "tables (strides from the learned tables) or gait (the continuous thesis gait, the "
         f"ablation) {from_config('walk.trajectory')}.", "KIND")] = None,
+    kick: Annotated[bool | None, typer.Option(
+        "--kick/--no-kick", help="After a reached stop, step the trailing leg through into "
+        f"the ball and report how far it rolled {from_config('walk.kick')}.",
+        show_default=False)] = None,
     quiet: Quiet = False,
 ) -> None:
     """Walk to the ball it sees on the learned tables, and stop.
@@ -53,7 +57,7 @@ def walk(
     from biped_cli.experiments.walk import WalkRequest, raise_for, run_walk
 
     cfg = resolve(config, {"run": {"seed": seed},
-                           "walk": {"guide": guide, "trajectory": trajectory}})
+                           "walk": {"guide": guide, "trajectory": trajectory, "kick": kick}})
     req = WalkRequest(tuple(ball), results, store or results / "lookup.sqlite", _command_line())
     outcome = run_walk(cfg, req, None if quiet else err.print)
     info = outcome.info
@@ -65,5 +69,22 @@ def walk(
             f"(guide {info['guide']}, trajectory {info['trajectory']}); walk "
             f"{t['walk_s']:.2f} s wall for {t['simulated_s']:.1f} s simulated"
         )
+        if "kick" in info:
+            out.print(kick_line(info))
         out.print(f"wrote {outcome.folder}")
     raise_for(outcome)
+
+
+def kick_line(info: dict) -> str:
+    """What the console says about the kick."""
+    k = info["kick"]
+    if k is None:
+        return f"kick: not tried (the walk ended {info['outcome']})"
+    if k["fell"]:
+        return (f"kick: FELL during its {k['fell_in_phase']} phase ({k['fall_reason']}); the "
+                f"ball rolled {k['roll_m']:.2f} m")
+    if not k["touched"]:
+        return "kick: the foot missed the ball; the robot stayed up"
+    rolling = "" if k["ball_still"] else " (still rolling when the watch ended)"
+    return (f"kick: the {k['leg']} foot hit the ball, which rolled {k['roll_m']:.2f} m"
+            f"{rolling}; the robot stayed up")

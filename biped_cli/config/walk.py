@@ -91,6 +91,12 @@ class WalkConfig:
                                         "at in the full vision.image_width x image_height")
     lost_after_misses: int = _f(2, "the ball is lost after this many touchdowns in a row at "
                                 "which it should be in view but is not found")
+    kick: bool = _f(False, "after a reached stop, step the trailing leg through into the ball "
+                    "and report how far it rolled (locomotion.kick)", "thesis 8.1: kick if "
+                    "possible")
+    kick_through_m: float = _f(0.08, "the kicking toe aims this far past the ball's seen near "
+                               "surface (m)")
+    kick_roll_max_s: float = _f(4.0, "after the kick, watch the ball roll at most this long (s)")
     gif_fps: float = _f(4.0, "frames per simulated second in walk.gif (0: no GIF)")
     gif_size_px: tuple[int, int] = _f((240, 180), "size of each walk.gif panel (px)")
 
@@ -103,7 +109,8 @@ class WalkConfig:
             problems.append(f"walk.guide must be sagittal or none, got {self.guide!r}")
         positive = ("period_s", "position_gain", "max_joint_speed_rad_s", "stop_s",
                     "touchdown_force_n", "max_walk_s", "max_range_m", "zmp_filter_s",
-                    "fall_min_torso_z_m", "fall_max_pitch_deg", "default_step_m", "ball_mass_kg")
+                    "fall_min_torso_z_m", "fall_max_pitch_deg", "default_step_m", "ball_mass_kg",
+                    "kick_through_m", "kick_roll_max_s")
         problems += [f"walk.{n} must be > 0, got {getattr(self, n)}" for n in positive
                      if not getattr(self, n) > 0]
         for name in ("table_strides", "touchdown_ticks", "tick_decimation"):

@@ -142,6 +142,8 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
     w = config.walk
     info.update(guide=w.guide, trajectory=w.trajectory, ball_xy_m=list(xy), phase="none",
                 stop_band_m=list(w.stop_band_m))
+    if w.kick:  # asked for; tried only after a reached stop (then replaced by its record)
+        info.update(kick=None, kick_roll_m=None, kick_fell=None)
     result = None
     if "outcome" not in info:
         say(f"ball seen at x={info['seen_ball_xy_m'][0]:.2f} y={info['seen_ball_xy_m'][1]:.2f}"
@@ -177,21 +179,37 @@ def _walk_info(result) -> dict:
     return {
         "outcome": result.outcome, "fall_reason": result.fall_reason,
         "stop_gap_m": result.stop_gap_m, "falls": result.falls,
-        "strides": len(result.strides), "distance_walked_m": result.distance_walked_m,
+        # steps that landed: a walk that fell counts the steps before the fall
+        "strides": sum(not s.fell for s in result.strides),
+        "fell_in_stride": next((s.stride for s in result.strides if s.fell), None),
+        "distance_walked_m": result.distance_walked_m,
         "ball_moved_m": result.ball_moved_m, "ball_touched": result.ball_touched,
         "end_speed_mps": result.end_speed_mps,
         "relocalized": sum(k["found"] for k in result.looks),
         "looks": result.looks,
+        **_kick_info(result),
     }
+
+
+def _kick_info(result) -> dict:
+    """run.json's kick keys: absent when no kick was asked; None when it was not tried."""
+    if result.kick is None:
+        return {}
+    k = result.kick
+    return {"kick": k, "kick_roll_m": k["roll_m"], "kick_fell": k["fell"],
+            "falls": result.falls + int(k["fell"])}
 
 
 def raise_for(outcome: WalkOutcome) -> None:
     """The error of an outcome other than reached (each with its own exit code)."""
     info = outcome.info
     where = f"; see {outcome.folder}"
+    if info["outcome"] == "reached" and info.get("kick_fell"):
+        raise WalkFellError(f"the robot reached the ball, then fell during the kick "
+                            f"({info['kick']['fall_reason']}){where}")
     if info["outcome"] == "fell":
         raise WalkFellError(f"the robot fell ({info['fall_reason']}) after "
-                            f"{info['strides']} strides{where}")
+                            f"{info['strides']} steps{where}")
     if info["outcome"] == "ball_lost":
         reason = info.get("reason") or (
             f"the ball was lost from the camera's view after {info['strides']} strides; the "

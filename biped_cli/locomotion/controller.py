@@ -210,6 +210,19 @@ class WalkController:
             return False
         return not (self.stage == "walk" and t > c.max_walk_s)
 
+    def pose_tick(self, targets: dict, stage: str) -> bool:
+        """One step holding ``targets`` (URDF, per side) with the balance terms, as ``stage``
+        (the kick's); False on a fall."""
+        s = self.sense()
+        self.stage = stage
+        self.cmd = self._balance(targets, s, 1.0, 1.0)
+        self._command(self.cmd, None)
+        self.w.step()
+        self._record(self.w.sim_time_s, s)
+        self.fall = fall_reason(s["loads"].other_link, float(s["pos"][2]), s["pitch"],
+                                self.cfg.fall_min_torso_z_m, self.cfg.fall_max_pitch_deg)
+        return self.fall is None
+
     def _walk_tick(self, events: dict, s: dict, t: float) -> tuple[dict, dict | None]:
         """Landing timing and the pattern's phase; the pattern's targets."""
         swing, ramping = self.swing(), self.amplitude() < 1.0

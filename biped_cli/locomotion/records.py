@@ -11,7 +11,7 @@ import numpy as np
 
 from biped_cli.sim.model import JOINT_NAMES
 
-STAGES = {"stand": 0, "walk": 1, "stop": 2, "still": 3}
+STAGES = {"stand": 0, "walk": 1, "stop": 2, "still": 3, "kick": 4}
 TICK_FIELDS = (
     ("t_s", "phase_s", "stage", "torso_x_m", "torso_z_m", "torso_pitch_deg", "zmp_x_m",
      "force_left_n", "force_right_n", "contact_left", "contact_right")
@@ -58,6 +58,7 @@ class WalkResult:
     foot_m: tuple[float, float] = (0.15, 0.09)  # sole ahead of / behind the ankle (m)
     looks: list = field(default_factory=list)  # re-localizations: t, expected, found, x
     film: list = field(default_factory=list)  # (t_s, side view RGB, last torso view RGB)
+    kick: dict | None = None  # the kick after a reached stop (locomotion.kick), if asked
 
     @property
     def falls(self) -> int:

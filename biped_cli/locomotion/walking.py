@@ -5,11 +5,14 @@ The ball in the world is where it really is; the controller aims at where the ro
 (``seen_ball_x_m``), and, with ``walk.relocalize``, at where it sees it again from the live
 camera at every touchdown (``locomotion.eyes``). A ball that should be in view but is missed
 ``walk.lost_after_misses`` times in a row is lost: the robot stops at its next step and the
-walk ends ``ball_lost``. A walk is never reset or restored: a fall ends it.
+walk ends ``ball_lost``. A walk is never reset or restored: a fall ends it. With
+``walk.kick``, a reached stop is followed by the kick (``locomotion.kick``); the stop is
+scored before it.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import numpy as np
@@ -18,6 +21,7 @@ from biped_cli.config import Config
 from biped_cli.locomotion.controller import WalkController
 from biped_cli.locomotion.curves import Reference
 from biped_cli.locomotion.eyes import Eyes, hip_estimate
+from biped_cli.locomotion.kick import kick
 from biped_cli.locomotion.records import TICK_FIELDS, WalkResult
 from biped_cli.sim.walkworld import Motors, WalkWorld
 
@@ -99,14 +103,21 @@ def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
         watch = Watch(config, world, ctl,
                       reference_bgr if cfg.relocalize and ball_xy_m is not None else None)
         ball0, torso0 = world.ball_position(), world.torso_pose()[0][0]
-        touched = False
+        touched, kicked = False, None
         try:
             while ctl.tick():
                 touched = touched or world.ball_touched()
                 watch.after_tick()
+            result = _score(world, ctl, watch, radius, ball0, torso0, touched, t0)
+            if cfg.kick and result.outcome == "reached":
+                kicked = kick(ctl, cfg, watch.after_tick)
         finally:
             watch.close()
-        result = _score(world, ctl, watch, radius, ball0, torso0, touched, t0)
+        if kicked is not None:  # the ticks and the clocks run on through the kick
+            rows = np.array(ctl.rows, dtype=float).reshape(-1, len(TICK_FIELDS))
+            result = dataclasses.replace(
+                result, kick=kicked, sim_s=world.sim_time_s, wall_s=time.perf_counter() - t0,
+                ticks={name: rows[:, i] for i, name in enumerate(TICK_FIELDS)})
     return result
 
 
@@ -117,12 +128,15 @@ def _score(world, ctl, watch, radius, ball0, torso0, touched, t0) -> WalkResult:
     gap = float("nan") if ball1 is None else float(ball1[0] - radius - world.leading_toe_x())
     rows = np.array(ctl.rows, dtype=float).reshape(-1, len(TICK_FIELDS))
     outcome = "fell" if ctl.fall else ("ball_lost" if watch.lost else "reached")
+    reason = ctl.fall
+    if reason is not None and abs(roll := world.torso_roll_deg()) > 10.0:
+        reason += f", torso rolled {abs(roll):.0f} deg sideways"  # no ankle roll to catch it
     looks = [] if watch.eyes is None else [
         {"t_s": k.t_s, "expected_in_view": k.expected_in_view, "found": k.found,
          "ball_x_est_m": k.ball_x_est_m} for k in watch.eyes.looks]
     return WalkResult(
         outcome=outcome,
-        fall_reason=ctl.fall,
+        fall_reason=reason,
         strides=ctl.strides if ctl.fall else ctl.strides[:-1],
         ticks={name: rows[:, i] for i, name in enumerate(TICK_FIELDS)},
         stop_gap_m=gap,

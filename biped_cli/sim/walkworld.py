@@ -9,6 +9,7 @@ A walk is one continuous motion: nothing here saves or restores a state.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -136,6 +137,11 @@ class WalkWorld(Simulator):
         """IMU: torso pitch (rad, + leaning forward) and pitch rate (rad/s)."""
         _, orn = self._p.getBasePositionAndOrientation(self._robot)
         return self._p.getEulerFromQuaternion(orn)[1], self._p.getBaseVelocity(self._robot)[1][1]
+
+    def torso_roll_deg(self) -> float:
+        """Simulation truth: the torso's roll (deg; the sagittal guide holds it at 0)."""
+        _, orn = self._p.getBasePositionAndOrientation(self._robot)
+        return math.degrees(self._p.getEulerFromQuaternion(orn)[0])
 
     def foot_loads(self) -> FootLoads:
         """Foot force sensors (and the fall test's other links) from one contact query."""

@@ -1,0 +1,44 @@
+"""biped walk without the guide (it falls: no ankle roll) and with --kick, end to end."""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+from openpyxl import load_workbook
+
+from biped_cli.locomotion.records import STAGES
+
+FILES = ("Walk.xlsx", "ticks.csv", "walk_progress.png", "walk_joints.png",
+         "walk_footprints.png", "walk.gif", "config.yaml", "command.txt", "run.json")
+
+
+def test_without_the_guide_the_robot_falls_and_says_after_how_many_steps(cli, tmp_path):
+    code, out, err = cli("walk", "--ball", "1.5", "0", "--guide", "none", "--results", tmp_path)
+    assert code == 20, err
+    (folder,) = tmp_path.glob("walk-tables-none-*")
+    assert all((folder / name).is_file() for name in FILES)  # complete, whatever the outcome
+    info = json.loads((folder / "run.json").read_text())
+    assert info["outcome"] == "fell" and info["falls"] == 1 and info["guide"] == "none"
+    assert "sideways" in info["fall_reason"]  # no ankle roll: it tips over to one side
+    rows = list(load_workbook(folder / "Walk.xlsx")["Strides"].values)
+    fell = rows[0].index("Fell")
+    landed = [r for r in rows[1:] if not r[fell]]
+    assert info["strides"] == len(landed) >= 1  # the steps before the fall
+    assert info["fell_in_stride"] == info["strides"] and rows[-1][fell]
+    assert f"after {info['strides']} steps" in err and info["fall_reason"] in err
+
+
+def test_kick_after_a_reached_stop_rolls_the_ball(cli, tmp_path):
+    code, out, err = cli("walk", "--ball", "1.1", "0", "--kick", "--results", tmp_path)
+    assert code == 0, err
+    (folder,) = tmp_path.glob("walk-tables-sagittal-*")
+    info = json.loads((folder / "run.json").read_text())
+    assert info["outcome"] == "reached" and 0.05 <= info["stop_gap_m"] <= 0.30
+    assert not info["ball_touched"]  # the stop is scored before the kick
+    kick = info["kick"]
+    assert kick["touched"] and not kick["fell"] and info["kick_fell"] is False
+    assert info["kick_roll_m"] == kick["roll_m"] > 0.5 and info["falls"] == 0
+    assert f"rolled {kick['roll_m']:.2f} m" in out and "stayed up" in out
+    ticks = pd.read_csv(folder / "ticks.csv", comment="#")
+    assert (ticks["stage"] == STAGES["kick"]).any()
