@@ -88,7 +88,7 @@ def _unreachable(config: Config, xy) -> str | None:
 
 
 def folder_name(config: Config, xy) -> str:
-    """``walk-<trajectory>-<guide>-x<X>-y<Y>-s<seed>-<hash of the config>``."""
+    """``walk-<trajectory>-<guide>-x<X>-y<Y>-s<seed>-<hash of the config as asked>``."""
     digest = hashlib.sha256(dump_yaml(config).encode()).hexdigest()[:8]
     w = config.walk
     return f"walk-{w.trajectory}-{w.guide}-x{xy[0]:.2f}-y{xy[1]:.2f}-s{config.run.seed}-{digest}"
@@ -136,10 +136,14 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
     req = dataclasses.replace(req, ball_xy=xy)
     results = ensure_writable(req.results)
     started, timings = now(), {}
+    # named by what was asked (the scenario comes from the sighting), so a plan knows it
+    folder = results / folder_name(config, xy)
     config, info = see(config, req, timings)
     w = config.walk
     info.update(guide=w.guide, trajectory=w.trajectory, ball_xy_m=list(xy), phase="none",
                 stop_band_m=list(w.stop_band_m))
+    if w.kick:  # asked for; tried only after a reached stop (then replaced by its record)
+        info.update(kick=None, kick_roll_m=None, kick_fell=None)
     result = None
     if "outcome" not in info:
         say(f"ball seen at x={info['seen_ball_xy_m'][0]:.2f} y={info['seen_ball_xy_m'][1]:.2f}"
@@ -157,7 +161,6 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
                       reference_bgr=load_reference(config.vision))
         timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
         info.update(_walk_info(result), **metrics.summary(result, ref))
-    folder = results / folder_name(config, xy)
     with atomic_dir(folder) as tmp:
         t0 = time.perf_counter()
         label = {"guide": w.guide, "trajectory": w.trajectory, "phase": info["phase"]}
@@ -176,21 +179,37 @@ def _walk_info(result) -> dict:
     return {
         "outcome": result.outcome, "fall_reason": result.fall_reason,
         "stop_gap_m": result.stop_gap_m, "falls": result.falls,
-        "strides": len(result.strides), "distance_walked_m": result.distance_walked_m,
+        # steps that landed: a walk that fell counts the steps before the fall
+        "strides": sum(not s.fell for s in result.strides),
+        "fell_in_stride": next((s.stride for s in result.strides if s.fell), None),
+        "distance_walked_m": result.distance_walked_m,
         "ball_moved_m": result.ball_moved_m, "ball_touched": result.ball_touched,
         "end_speed_mps": result.end_speed_mps,
         "relocalized": sum(k["found"] for k in result.looks),
         "looks": result.looks,
+        **_kick_info(result),
     }
+
+
+def _kick_info(result) -> dict:
+    """run.json's kick keys: absent when no kick was asked; None when it was not tried."""
+    if result.kick is None:
+        return {}
+    k = result.kick
+    return {"kick": k, "kick_roll_m": k["roll_m"], "kick_fell": k["fell"],
+            "falls": result.falls + int(k["fell"])}
 
 
 def raise_for(outcome: WalkOutcome) -> None:
     """The error of an outcome other than reached (each with its own exit code)."""
     info = outcome.info
     where = f"; see {outcome.folder}"
+    if info["outcome"] == "reached" and info.get("kick_fell"):
+        raise WalkFellError(f"the robot reached the ball, then fell during the kick "
+                            f"({info['kick']['fall_reason']}){where}")
     if info["outcome"] == "fell":
         raise WalkFellError(f"the robot fell ({info['fall_reason']}) after "
-                            f"{info['strides']} strides{where}")
+                            f"{info['strides']} steps{where}")
     if info["outcome"] == "ball_lost":
         reason = info.get("reason") or (
             f"the ball was lost from the camera's view after {info['strides']} strides; the "
