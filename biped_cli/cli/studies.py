@@ -117,6 +117,10 @@ def report_cmd(
         outcome = build_report(
             results, report_dir, _config(config, backend=backend), progress=progress
         )
+    for folder, why in outcome.damaged:  # one line each, even when quiet: data was left out
+        why = why.removeprefix(f"{folder}/")  # the file, named inside its folder
+        err.print(f"biped: warning: skipped damaged run folder {folder}: {why}",
+                  markup=False, highlight=False, soft_wrap=True)
     if not quiet:
         out.print(
             f"{outcome.runs} runs, {outcome.seeds} seed(s): {outcome.holds} of "

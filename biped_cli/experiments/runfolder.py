@@ -14,6 +14,7 @@ from pathlib import Path
 from biped_cli.atomic import write_text
 from biped_cli.config import Config, dump_yaml
 from biped_cli.errors import OutputError
+from biped_cli.learning.records import DamagedRunError, read_capped
 
 PACKAGES = (
     "biped",
@@ -28,6 +29,7 @@ PACKAGES = (
     "joblib",
 )
 RUN_JSON, CONFIG_YAML, COMMAND_TXT = "run.json", "config.yaml", "command.txt"
+MAX_RUN_JSON_BYTES = 1_000_000
 
 
 def run_name(config: Config, joint: str, phase: str, strides: int) -> str:
@@ -103,9 +105,21 @@ def write_metadata(folder: Path, config: Config, command: str, info: dict) -> No
     write_text(folder / RUN_JSON, json.dumps(record, indent=2, default=str) + "\n")
 
 
-def read_run(folder: Path) -> dict | None:
-    """A run folder's run.json, or None when absent or unreadable."""
+def load_run(folder: Path) -> dict:
+    """A run folder's run.json as a dict; DamagedRunError if it is not one (bounded read)."""
+    path = Path(folder) / RUN_JSON
     try:
-        return json.loads((Path(folder) / RUN_JSON).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        info = json.loads(read_capped(path, MAX_RUN_JSON_BYTES).decode("utf-8"))
+    except (ValueError, RecursionError):
+        raise DamagedRunError(f"{path}: not JSON") from None
+    if not isinstance(info, dict):
+        raise DamagedRunError(f"{path}: not a JSON object")
+    return info
+
+
+def read_run(folder: Path) -> dict | None:
+    """A run folder's run.json, or None when absent, damaged or unreadable."""
+    try:
+        return load_run(folder)
+    except DamagedRunError:
         return None

@@ -7,12 +7,17 @@ tic/toc; everything else is a deterministic function of the seed and the configu
 
 from __future__ import annotations
 
+import errno
+import io
+import os
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from biped_cli.errors import BipedError
 from biped_cli.learning.columns import (
     EPISODES_CSV,
     PHYSICS_COLUMNS,
@@ -22,7 +27,64 @@ from biped_cli.learning.columns import (
     TIMING_COLUMNS,
 )
 
-__all__ = ["EPISODES_CSV", "QTABLES_CSV", "STEPS_CSV", "TIMING_COLUMNS", "RunRecords", "StepLog"]
+__all__ = [
+    "EPISODES_CSV", "QTABLES_CSV", "STEPS_CSV", "TIMING_COLUMNS", "DamagedRunError", "RunRecords",
+    "StepLog", "read_capped",
+]  # fmt: skip
+
+#: The most bytes one records file may have: a run within the default run.max_records writes
+#: well under a gigabyte, and a reader never holds more than this of a damaged file.
+MAX_RECORD_BYTES = 1 << 30
+EPISODE_NEEDS = ("episode", "iterations", "mean_random", "total_reward", "total_time_s")
+
+
+class DamagedRunError(BipedError):
+    """A run folder's file is missing, a symlink, not a regular file, oversized or garbage."""
+
+
+def read_capped(path: Path, limit: int = MAX_RECORD_BYTES) -> bytes:
+    """The bytes of ``path``, a regular file of at most ``limit`` bytes that is no symlink.
+
+    Anything else (a symlink to /dev/zero, a FIFO, a file grown past the limit) is a
+    DamagedRunError naming the file; the read never holds more than ``limit`` + 1 bytes.
+    """
+    path = Path(path)
+    try:  # O_NONBLOCK: opening a FIFO must not wait for a writer
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+    except OSError as exc:
+        why = "a symlink (not followed)" if exc.errno == errno.ELOOP else exc.strerror
+        raise DamagedRunError(f"{path}: {why}") from None
+    with os.fdopen(fd, "rb") as f:
+        info = os.fstat(f.fileno())
+        if not stat.S_ISREG(info.st_mode):
+            raise DamagedRunError(f"{path}: not a regular file")
+        if info.st_size > limit:
+            raise DamagedRunError(f"{path}: {info.st_size:,} bytes, over the {limit:,} limit")
+        data = f.read(limit + 1)
+    if len(data) > limit:
+        raise DamagedRunError(f"{path}: over the {limit:,}-byte limit")
+    return data
+
+
+def _read_csv(path: Path, **kwargs) -> pd.DataFrame:
+    """A bounded CSV read; garbage, empty or non-UTF-8 content is a DamagedRunError."""
+    data = read_capped(path)
+    try:
+        return pd.read_csv(io.BytesIO(data), **kwargs)
+    except (ValueError, UnicodeDecodeError, pd.errors.ParserError) as exc:
+        why = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise DamagedRunError(f"{path}: not a records table ({why})") from None
+
+
+def _numeric(df: pd.DataFrame, path: Path, columns) -> pd.DataFrame:
+    """``df`` when ``columns`` are present and numeric, else a DamagedRunError."""
+    missing = [c for c in columns if c not in df.columns]
+    if missing:
+        raise DamagedRunError(f"{path}: no column {missing[0]!r}")
+    bad = [c for c in columns if not pd.api.types.is_numeric_dtype(df[c])]
+    if bad:
+        raise DamagedRunError(f"{path}: column {bad[0]!r} is not numeric")
+    return df
 
 @dataclass
 class StepLog:
@@ -112,23 +174,38 @@ class RunRecords:
                    grid_deg=grid)
 
     # One reader per file, so the report can read only what it needs of thousands of runs.
+    # Every reader is bounded (read_capped) and checks the shape of what it read: a damaged
+    # or tampered file is a DamagedRunError naming it, never a crash deep in the report.
     @staticmethod
     def read_episodes(folder: Path) -> pd.DataFrame:
-        """A run folder's episode summaries."""
-        return pd.read_csv(Path(folder) / EPISODES_CSV)
+        """A run folder's episode summaries (episodes 1..N in order)."""
+        path = Path(folder) / EPISODES_CSV
+        df = _numeric(_read_csv(path), path, EPISODE_NEEDS)
+        figures = df[["iterations", "total_reward", "total_time_s"]].to_numpy(dtype=float)
+        if not np.isfinite(figures).all():
+            raise DamagedRunError(f"{path}: figures that are not finite numbers")
+        if not np.array_equal(df["episode"].to_numpy(), np.arange(1, len(df) + 1)):
+            raise DamagedRunError(f"{path}: episodes are not numbered 1..{len(df)}")
+        return df
 
     @staticmethod
     def read_steps(folder: Path, columns: tuple[str, ...] | None = None) -> pd.DataFrame:
         """A run folder's transitions, optionally only ``columns`` (those it has)."""
         use = None if columns is None else (lambda c: c in columns)
-        return pd.read_csv(Path(folder) / STEPS_CSV, usecols=use)
+        return _read_csv(Path(folder) / STEPS_CSV, usecols=use)
 
     @staticmethod
     def read_q(folder: Path) -> tuple[np.ndarray, np.ndarray]:
         """A run folder's Q table after each episode, (episodes, states, actions), and grid."""
-        qdf = pd.read_csv(Path(folder) / QTABLES_CSV)
+        path = Path(folder) / QTABLES_CSV
+        qdf = _read_csv(path)
         qcols = [c for c in qdf.columns if c.startswith("q_a")]
+        _numeric(qdf, path, ("episode", "state", "state_deg", *qcols))
+        if not np.isfinite(qdf[["episode", "state", *qcols]].to_numpy(dtype=float)).all():
+            raise DamagedRunError(f"{path}: Q values that are not finite numbers")
         n_ep = int(qdf["episode"].max()) if len(qdf) else 0
         n_s = int(qdf["state"].max()) + 1 if len(qdf) else 0
+        if not qcols or n_ep < 1 or n_s < 1 or len(qdf) != n_ep * n_s:
+            raise DamagedRunError(f"{path}: not {n_ep} episodes x {n_s} states of Q values")
         q = qdf[qcols].to_numpy().reshape(n_ep, n_s, len(qcols))
         return q, qdf["state_deg"].to_numpy()[:n_s]

@@ -13,13 +13,13 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from biped_cli.atomic import write_text
+from biped_cli.atomic import atomic_dir, write_text
 from biped_cli.config import Config
-from biped_cli.errors import BipedError
+from biped_cli.errors import BipedError, OutputError
 from biped_cli.experiments.forgetting import StudyDesign
 from biped_cli.experiments.runfolder import ensure_writable
 from biped_cli.outputs.workbooks import TIME_UNIT
-from biped_cli.report.compare import Row, compare, thesis_values
+from biped_cli.report.compare import LEARNING_STRIDES, Row, compare, thesis_values
 from biped_cli.report.data import ResultSet, load
 from biped_cli.report.doc import Block, Heading, Para, to_html, to_markdown
 from biped_cli.report.figures import FigureWriter
@@ -54,6 +54,7 @@ class ReportOutcome:
     holds: int
     compared: int
     figures: int
+    damaged: tuple[tuple[Path, str], ...] = ()  # run folders skipped, and what is wrong
 
 
 def _thesis_913() -> dict[str, list[int]]:
@@ -75,6 +76,7 @@ def _intro(rs: ResultSet, rows: list[Row]) -> list[Block]:
             f"({', '.join(map(str, seeds[:10]))}{' ...' if len(seeds) > 10 else ''}); "
             f"{len(rs.runs)} complete run folders read. Every number below is computed from "
             "the saved run records; nothing was trained for this report."
+            + _damaged_note(rs.damaged)
         ),
         Para(
             f"Of the {len(rows)} numbers the thesis publishes in chapter 9 (digest §6), "
@@ -84,6 +86,15 @@ def _intro(rs: ResultSet, rows: list[Row]) -> list[Block]:
             "this asks whether one of our runs could have printed its number."
         ),
     ]
+
+
+def _damaged_note(damaged: list[tuple[Path, str]]) -> str:
+    if not damaged:
+        return ""
+    names = ", ".join(f"`{folder.name}`" for folder, _ in damaged[:5])
+    more = " ..." if len(damaged) > 5 else ""
+    return (f" {len(damaged)} damaged run folder(s) were skipped ({names}{more}): a file "
+            "missing, a symlink, oversized, or not what a run writes.")
 
 
 def _comparison(rows: list[Row]) -> list[Block]:
@@ -115,7 +126,6 @@ def _figure_specs(joints: list[str]) -> list[tuple[str, tuple, dict]]:
     return specs
 
 
-# size: the report's sections in reading order, one call each, a progress tick between them
 def build_report(
     results: Path,
     out: Path | None,
@@ -148,7 +158,30 @@ def build_report(
             f"no complete runs of this configuration (backend {config.run.backend}) under "
             f"{results}; run `biped reproduce --results {results}` first"
         )
-    out = ensure_writable(Path(out) if out is not None else results / "report")
+    out = Path(out) if out is not None else results / "report"
+    if out.is_file() or out.is_symlink():
+        raise OutputError(f"report folder {out} is a file or a symlink; pass --out DIR")
+    ensure_writable(out.parent)
+    with atomic_dir(out) as tmp:  # a report lands whole or not at all
+        n_figs, rows = _write(rs, results, tmp, specs, tick)
+    compared = [r for r in rows if r.holds is not None]
+    log.info("report: %d figures, %d/%d values hold", n_figs, sum(r.holds for r in compared),
+             len(compared))
+    return ReportOutcome(out, len(rs.runs), len(rs.seeds()), sum(r.holds for r in compared),
+                         len(compared), n_figs, tuple(rs.damaged))
+
+
+# size: the report's sections in reading order, one call each, a progress tick between them
+def _write(
+    rs: ResultSet, results: Path, out: Path, specs: list, tick: Callable
+) -> tuple[int, list[Row]]:
+    """Write the figures, workbook and pages into ``out``; the number of figures, the rows."""
+    # Files read lazily are read first, so a damaged run is dropped before any figure uses it.
+    for joint in rs.config.joints:
+        for run in rs.select(joint, "learning", LEARNING_STRIDES):
+            rs.q_of(run)
+    physics = physics_blocks(rs)
+    walks = walk_blocks(results, out, rs.damaged)
     figs = FigureWriter(rs, out)
     tick()
     fig_blocks = []
@@ -178,8 +211,7 @@ def build_report(
     if t913:
         blocks.append(t913_table(t913, thesis_913))
     blocks += final_tables(finals)
-    blocks += physics_blocks(rs)
-    blocks += walk_blocks(results, out)
+    blocks += physics + walks
     blocks += [Heading("Figures 9.13-9.30")] + fig_blocks
     blocks += forgetting_blocks(rs, study, fig_forget)
 
@@ -187,14 +219,4 @@ def build_report(
     tick()
     write_text(out / REPORT_HTML, to_html(blocks, "biped: the thesis reproduced", out))
     tick()
-    compared = [r for r in rows if r.holds is not None]
-    n_figs = len(fig_blocks) + (fig_forget is not None)
-    log.info(
-        "report: %d figures, %d/%d values hold",
-        n_figs,
-        sum(r.holds for r in compared),
-        len(compared),
-    )
-    return ReportOutcome(
-        out, len(rs.runs), len(rs.seeds()), sum(r.holds for r in compared), len(compared), n_figs
-    )
+    return len(fig_blocks) + (fig_forget is not None), rows

@@ -98,8 +98,8 @@ def _execution_extreme(fn):
 def _q(rs: ResultSet, v: dict) -> np.ndarray:
     out = []
     for run in rs.select(v["joint"], "learning", LEARNING_STRIDES):
-        q = run.q_tables()
-        if q.shape[0] >= v["episode"]:
+        q = rs.q_of(run)
+        if q is not None and q.shape[0] >= v["episode"]:
             out.append(q[v["episode"] - 1, v["state"] - 1, v["action"] - 1])
     return np.array(out, dtype=float)
 

@@ -18,8 +18,8 @@ import pandas as pd
 
 from biped_cli.config import Config
 from biped_cli.experiments.forgetting import StudyDesign, study_config
-from biped_cli.experiments.runfolder import RUN_JSON, read_run
-from biped_cli.learning.records import RunRecords
+from biped_cli.experiments.runfolder import RUN_JSON, load_run, read_run
+from biped_cli.learning.records import EPISODES_CSV, QTABLES_CSV, DamagedRunError, RunRecords
 
 BOOTSTRAP = 1000  # resamples of the seeds per band
 
@@ -37,7 +37,7 @@ class RunEntry:
     timings_s: dict
 
     def episodes(self) -> pd.DataFrame:
-        """The run's episodes.csv."""
+        """The run's episodes.csv (bounded, checked: DamagedRunError if damaged)."""
         return RunRecords.read_episodes(self.folder)
 
     def q_tables(self) -> np.ndarray:
@@ -45,29 +45,62 @@ class RunEntry:
         return RunRecords.read_q(self.folder)[0]
 
 
-def scan(results: Path) -> list[RunEntry]:
-    """Every complete run folder below ``results`` (hidden and temporary folders skipped)."""
+def _is_int(v: object) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def _entry(folder: Path, info: dict) -> RunEntry:
+    """The run a complete learning/execution run.json describes; DamagedRunError if its
+    keys are missing or of the wrong type, or its episodes.csv is damaged or too short."""
+    where = folder / RUN_JSON
+    kinds = {"joint": str, "phase": str, "fingerprint": str, "strides": int, "seed": int}
+    for key, kind in kinds.items():
+        ok = _is_int(info.get(key)) if kind is int else isinstance(info.get(key), kind)
+        if not ok:
+            what = "an integer" if kind is int else "a string"
+            raise DamagedRunError(f"{where}: {key!r} missing or not {what}")
+    if info["strides"] < 1 or info["phase"] not in ("learning", "execution"):
+        raise DamagedRunError(f"{where}: phase or strides out of range")
+    if not isinstance(info.get("timings_s", {}), dict):
+        raise DamagedRunError(f"{where}: 'timings_s' is not an object")
+    for name in (EPISODES_CSV, QTABLES_CSV):
+        path = folder / name
+        if path.is_symlink() or not path.is_file():
+            raise DamagedRunError(f"{path}: missing, a symlink or not a regular file")
+    return RunEntry(folder, info["joint"], info["phase"], info["strides"], info["seed"],
+                    info["fingerprint"], info.get("timings_s", {}))
+
+
+def scan(results: Path) -> tuple[list[RunEntry], dict, list[tuple[Path, str]]]:
+    """Every complete run folder below ``results`` (hidden and temporary folders skipped),
+    their episodes (read once, checked), and the damaged folders with what is wrong."""
     found: dict[tuple, RunEntry] = {}
-    for root, dirs, files in os.walk(results):
+    episodes: dict[Path, pd.DataFrame] = {}
+    damaged: list[tuple[Path, str]] = []
+    for root, dirs, files in os.walk(results):  # symlinked folders are not entered
         dirs[:] = sorted(d for d in dirs if not d.startswith("."))
         if RUN_JSON not in files:
             continue
         dirs[:] = []  # a run folder holds no runs
-        info = read_run(Path(root))
-        if not info or info.get("status") != "complete" or "fingerprint" not in info:
+        folder = Path(root)
+        try:
+            info = load_run(folder)
+            if info.get("status") != "complete" or "fingerprint" not in info:
+                continue  # a detection or walk run, not a learning/execution run
+            entry = _entry(folder, info)
+            key = (entry.fingerprint, entry.joint, entry.phase, entry.strides, entry.seed)
+            if key in found:
+                continue
+            eps = entry.episodes()
+            if len(eps) != entry.strides:
+                raise DamagedRunError(
+                    f"{folder / EPISODES_CSV}: {len(eps)} episodes, not {entry.strides}"
+                )
+        except DamagedRunError as exc:
+            damaged.append((folder, str(exc)))
             continue
-        entry = RunEntry(
-            folder=Path(root),
-            joint=info["joint"],
-            phase=info["phase"],
-            strides=int(info["strides"]),
-            seed=int(info["seed"]),
-            fingerprint=info["fingerprint"],
-            timings_s=info.get("timings_s", {}),
-        )
-        key = (entry.fingerprint, entry.joint, entry.phase, entry.strides, entry.seed)
-        found.setdefault(key, entry)
-    return list(found.values())
+        found[key], episodes[folder] = entry, eps
+    return list(found.values()), episodes, damaged
 
 
 @dataclass
@@ -77,7 +110,15 @@ class ResultSet:
     config: Config
     design: StudyDesign
     runs: list[RunEntry]
+    damaged: list[tuple[Path, str]] = field(default_factory=list)
     _cache: dict = field(default_factory=dict)
+
+    def skip(self, run: RunEntry, why: str) -> None:
+        """Drop a run found damaged while reading it (its reason is kept for the report)."""
+        if run in self.runs:
+            self.runs.remove(run)
+            self.damaged.append((run.folder, why))
+            self._cache = {k: v for k, v in self._cache.items() if k[0] in ("episodes", "q")}
 
     def _fingerprints(self, joint: str, variant: str | None, scenario: str | None) -> str:
         cfg = (
@@ -157,16 +198,36 @@ class ResultSet:
         return self._cache[key]
 
     def episodes_of(self, run: RunEntry) -> pd.DataFrame:
-        """A run's episodes.csv, read once."""
+        """A run's episodes.csv, read once (when the runs were indexed)."""
         key = ("episodes", run.folder)
         if key not in self._cache:
             self._cache[key] = run.episodes()
         return self._cache[key]
 
+    def q_of(self, run: RunEntry) -> np.ndarray | None:
+        """A run's Q after each episode, or None (the run skipped) if q_tables.csv is damaged
+        or not the shape of its config (episodes x states x actions); read once."""
+        key = ("q", run.folder)
+        if key in self._cache:
+            return self._cache[key]
+        try:
+            q = run.q_tables()
+        except DamagedRunError as exc:
+            self.skip(run, str(exc))
+            return None
+        shape = (run.strides, self.config.joints[run.joint].states, len(self.config.task.actions))
+        if q.shape != shape:
+            self.skip(run, f"{run.folder / QTABLES_CSV}: shape {q.shape}, not {shape}")
+            return None
+        self._cache[key] = q
+        return q
+
 
 def load(results: Path, config: Config, design: StudyDesign | None = None) -> ResultSet:
     """Index the complete runs under ``results`` for a report about ``config``."""
-    return ResultSet(config, design or StudyDesign(), scan(Path(results)))
+    runs, episodes, damaged = scan(Path(results))
+    cache = {("episodes", folder): eps for folder, eps in episodes.items()}
+    return ResultSet(config, design or StudyDesign(), runs, damaged, cache)
 
 
 @dataclass(frozen=True)

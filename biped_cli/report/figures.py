@@ -196,7 +196,8 @@ class FigureWriter:
             ax.set_title(phase)
             ax.set_xlabel("Episode")
             ax.set_ylabel(ylabel)
-            ax.legend(fontsize=7)
+            if any(line is not None for line in lines):  # a phase with no runs has no legend
+                ax.legend(fontsize=7)
         return self._save(
             fig,
             f"fig_{num.replace('.', '_')}_combined_{column}",
@@ -218,15 +219,16 @@ class FigureWriter:
             f"Forgetting study: {design.joint} learning curves by agent variant",
         )
         for ax, scenario in zip(axes, design.scenarios):
-            for v in design.variants:
-                band_line(ax, cells[(v, scenario)], v, VARIANT_COLOR.get(v, "k"))
+            drawn = [band_line(ax, cells[(v, scenario)], v, VARIANT_COLOR.get(v, "k"))
+                     for v in design.variants]
             n_states = self.rs.config.joints[design.joint].states
             if design.goals(scenario, n_states)[1] is not None:
                 ax.axvline(design.shift_episode, color="k", linestyle=":", linewidth=1)
             ax.set_title(design.title(scenario, n_states), fontsize=9)
             ax.set_xlabel("Episode")
             ax.set_ylabel("Iterations")
-            ax.legend(fontsize=7)
+            if any(d is not None for d in drawn):  # a scenario with no runs has no legend
+                ax.legend(fontsize=7)
         return self._save(
             fig,
             "fig_forgetting_learning_curves",

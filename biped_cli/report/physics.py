@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from biped_cli.learning.records import RunRecords
+from biped_cli.learning.records import DamagedRunError, RunRecords
 from biped_cli.report.data import ResultSet, RunEntry
 from biped_cli.report.doc import Block, Heading, Para, Table
 from biped_cli.report.fmt import fmt
@@ -27,11 +27,12 @@ HEADER = (
 )
 
 
-def _steps(run: RunEntry) -> pd.DataFrame | None:
+def _steps(rs: ResultSet, run: RunEntry) -> pd.DataFrame | None:
     cols = ["counted", "stable", "commanded_deg", "measured_deg", "margin_m", "torque_nm"]
     try:
         steps = RunRecords.read_steps(run.folder, tuple(cols))
-    except (OSError, ValueError):
+    except DamagedRunError as exc:
+        rs.skip(run, str(exc))
         return None
     return steps if set(cols) <= set(steps.columns) else None
 
@@ -42,7 +43,7 @@ def physics_rows(rs: ResultSet) -> list[tuple[str, ...]]:
     for joint in rs.config.joints:
         for phase in ("learning", "execution"):
             runs = [r for n in rs.strides(joint, phase) for r in rs.select(joint, phase, n)]
-            frames = [s for s in map(_steps, runs) if s is not None]
+            frames = [s for s in (_steps(rs, r) for r in runs) if s is not None]
             if not frames:
                 continue
             falls = [int((~f["stable"].astype(bool)).sum()) for f in frames]

@@ -64,9 +64,13 @@ def final_data(rs: ResultSet) -> list[FinalData]:
         runs = rs.select(joint, "learning", LEARNING_STRIDES)
         if not runs:
             continue
-        run = runs[0]
+        # the first seed whose Q table is intact (q_of drops a damaged run from the set)
+        found = next(((r, q) for r in runs if (q := rs.q_of(r)) is not None), None)
+        if found is None:
+            continue
+        run, q_all = found
         ep = rs.episodes_of(run).set_index("episode").loc[episode]
-        q = run.q_tables()[episode - 1]
+        q = q_all[episode - 1]
         figures = (
             float(ep["iterations"]),
             float(ep["mean_random"]),

@@ -8,32 +8,75 @@ beside the continuous thesis gait they quantise.
 
 from __future__ import annotations
 
-import json
+import math
+import os
 from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure as MplFigure
 
+from biped_cli.experiments.runfolder import RUN_JSON, load_run
+from biped_cli.learning.records import DamagedRunError
 from biped_cli.outputs.plots import save_figure
 from biped_cli.report.doc import Block, Figure, Heading, Para, Table
 from biped_cli.report.fmt import fmt
 
 WALK_FIG = "fig_ch8_walk_gaps.png"
-MAX_RUN_JSON_BYTES = 1_000_000
+_NUMBERS = ("stop_gap_m", "distance_walked_m", "speed_mps", "tracking_rms_deg",
+            "reference_jerk_deg_s3")
 
 
-def load_walks(results: Path) -> list[dict]:
-    """The run.json of every complete walk folder under ``results`` (damaged ones skipped)."""
+def _num(v: object) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _walk_problem(info: dict) -> str | None:
+    """What is wrong with a walk's run.json for this section, None when it is usable."""
+    if not isinstance(info.get("outcome"), str) or not isinstance(info.get("trajectory"), str):
+        return "'outcome' or 'trajectory' missing or not a string"
+    band = info.get("stop_band_m", [0.05, 0.30])
+    if not (isinstance(band, list) and len(band) == 2 and all(map(_num, band))):
+        return "'stop_band_m' is not two numbers"
+    if not info.get("strides"):
+        return None  # never walked: only counted
+    if not isinstance(info["strides"], int) or not all(_num(info.get(k)) for k in _NUMBERS):
+        return "a walk figure is missing or not a number"
+    if info["outcome"] == "reached" and not math.isfinite(info["stop_gap_m"]):
+        return "'stop_gap_m' of a reached ball is not finite"
+    xy, looks = info.get("ball_xy_m"), info.get("looks", [])
+    if not (isinstance(xy, list) and len(xy) == 2 and all(map(_num, xy))):
+        return "'ball_xy_m' is not two numbers"
+    if not _num(info.get("falls", 0)) or not _num(info.get("ball_moved_m", 0.0)):
+        return "'falls' or 'ball_moved_m' is not a number"
+    if not isinstance(looks, list) or not all(isinstance(k, dict) and "found" in k for k in looks):
+        return "'looks' is not a list of looks"
+    return None
+
+
+def load_walks(results: Path, damaged: list | None = None) -> list[dict]:
+    """The run.json of every complete walk folder under ``results``; damaged ones are skipped
+    (appended to ``damaged`` as (folder, why)). Bounded reads; symlinks are not followed."""
     walks = []
-    for path in sorted(Path(results).glob("**/walk-*/run.json")):
-        if path.is_symlink() or path.stat().st_size > MAX_RUN_JSON_BYTES:
+    for root, dirs, files in os.walk(results):
+        dirs[:] = sorted(d for d in dirs if not d.startswith("."))
+        folder = Path(root)
+        if RUN_JSON not in files:
+            continue
+        dirs[:] = []  # a run folder holds no runs
+        if not folder.name.startswith("walk-"):
             continue
         try:
-            info = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError):
-            continue
-        if isinstance(info, dict) and info.get("outcome") and "trajectory" in info:
-            walks.append(info)
+            info = load_run(folder)
+        except DamagedRunError as exc:
+            why = str(exc)
+        else:
+            why = _walk_problem(info)
+            if why is None:
+                walks.append(info)
+                continue
+            why = f"{folder / RUN_JSON}: {why}"
+        if damaged is not None:
+            damaged.append((folder, why))
     return walks
 
 
@@ -94,9 +137,10 @@ def _verdicts(tables: list[dict], band) -> Table:
     )
 
 
-def walk_blocks(results: Path, out: Path) -> list[Block]:
-    """The chapter-8 section, or nothing when there are no walks under ``results``."""
-    walks = [w for w in load_walks(results) if w.get("guide") == "sagittal"]
+def walk_blocks(results: Path, out: Path, damaged: list | None = None) -> list[Block]:
+    """The chapter-8 section, or nothing when there are no walks under ``results`` (damaged
+    walk folders are appended to ``damaged``)."""
+    walks = [w for w in load_walks(results, damaged) if w.get("guide") == "sagittal"]
     if not walks:
         return []
     band = tuple(walks[0].get("stop_band_m", (0.05, 0.30)))
