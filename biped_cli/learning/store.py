@@ -72,6 +72,10 @@ class LookupStore:
                     f"cannot create lookup store {self.path}: {exc.strerror}"
                 ) from None
             fresh = True
+        elif not self.path.is_file():  # a folder, a device (/dev/zero), a FIFO
+            raise StoreError(
+                f"lookup store {self.path} is not a regular file; pass another --store"
+            )
         else:
             fresh = False
         try:
@@ -85,10 +89,14 @@ class LookupStore:
                 "move it away or pass another --store"
             ) from None
         if fresh or (app_id == 0 and version == 0 and not _has_tables(con)):
-            with con:
-                con.executescript(_SCHEMA)
-                con.execute(f"PRAGMA application_id = {_APP_ID}")
-                con.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+            try:
+                with con:
+                    con.executescript(_SCHEMA)
+                    con.execute(f"PRAGMA application_id = {_APP_ID}")
+                    con.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+            except sqlite3.Error as exc:
+                con.close()
+                raise StoreError(f"cannot create lookup store {self.path}: {exc}") from None
         elif app_id != _APP_ID:
             con.close()
             raise StoreError(
