@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import logging
 import os
+import threading
+import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 
@@ -38,6 +40,50 @@ def default_jobs() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+_WATCHED: set[int] = set()  # drivers this worker process already watches
+
+
+def _driver_alive(pid: int) -> bool:
+    """True while ``pid`` runs: neither gone nor a zombie (killed, not yet reaped)."""
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as f:
+            return f.read().rsplit(b")", 1)[1].split()[0] != b"Z"
+    except (OSError, IndexError):
+        try:  # no /proc (not Linux): signal 0 only tells whether the pid exists
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return False
+        except PermissionError:
+            return True
+        return True
+
+
+def watch_driver(pid: int, interval_s: float = 0.2) -> None:
+    """In a worker process: exit at once when the driver ``pid`` is gone (killed, crashed).
+
+    A SIGKILLed driver cannot stop its workers, so each worker watches it and leaves no
+    orphan behind writing runs; what a worker was writing is a hidden temporary, which the
+    next write of that run removes.
+    """
+    if pid == os.getpid() or pid in _WATCHED:
+        return
+    _WATCHED.add(pid)
+    parent = os.getppid()
+
+    def watch() -> None:
+        while os.getppid() == parent and _driver_alive(pid):
+            time.sleep(interval_s)
+        os._exit(1)  # no cleanup handlers: the driver that would read the result is gone
+
+    threading.Thread(target=watch, name="biped-driver-watch", daemon=True).start()
+
+
+def _watched_task(task: Task, command: str, driver_pid: int) -> int:
+    """``run_task`` in a worker that stops when its driver is gone."""
+    watch_driver(driver_pid)
+    return run_task(task, command)
+
+
 def _loky_outcomes(tasks: Sequence[Task], jobs: int, command: str) -> Iterator[TaskOutcome]:
     """Run tasks in loky worker processes, yielding each task's outcome as it finishes."""
     import joblib
@@ -46,7 +92,8 @@ def _loky_outcomes(tasks: Sequence[Task], jobs: int, command: str) -> Iterator[T
         for task in tasks:  # in-process: no worker start-up, plain tracebacks
             yield TaskOutcome(ran=run_task(task, command))
         return
-    calls = [joblib.delayed(run_task)(task, command) for task in tasks]
+    driver = os.getpid()
+    calls = [joblib.delayed(_watched_task)(task, command, driver) for task in tasks]
     for ran in joblib.Parallel(n_jobs=jobs, return_as="generator_unordered")(calls):
         yield TaskOutcome(ran=ran)
 
