@@ -161,7 +161,7 @@ walk:
   kick: false  # after a reached stop, step the trailing leg through into the ball and report how far it rolled (locomotion.kick) [thesis 8.1: kick if possible]
   kick_through_m: 0.08  # the kicking toe aims this far past the ball's seen near surface (m) [our choice (measured, docs/walk.md)]
   kick_roll_max_s: 4.0  # after the kick, watch the ball roll at most this long (s) [our choice (measured, docs/walk.md)]
-  gif_fps: 4.0  # frames per simulated second in walk.gif (0: no GIF) [our choice (measured, docs/walk.md)]
+  gif_fps: 3.0  # frames per simulated second in walk.gif (0: no GIF) [our choice (measured, docs/walk.md)]
   gif_size_px: [240, 180]  # size of each walk.gif panel (px) [our choice (measured, docs/walk.md)]
   stop_aim_tables_m: 0.16  # tables trajectory: the gap (m) the stop decision aims for, the band's middle less the stops' mean bias [calibrated: 0.175 - 0.014 on the grid D + 0.03 (docs/walk.md)]
   stop_aim_gait_m: 0.115  # gait trajectory: the gap (m) the stop decision aims for, the band's middle less the stops' mean bias [calibrated: 0.175 - 0.060 on the grid D + 0.03 (docs/walk.md)]

@@ -97,7 +97,7 @@ class WalkConfig:
     kick_through_m: float = _f(0.08, "the kicking toe aims this far past the ball's seen near "
                                "surface (m)")
     kick_roll_max_s: float = _f(4.0, "after the kick, watch the ball roll at most this long (s)")
-    gif_fps: float = _f(4.0, "frames per simulated second in walk.gif (0: no GIF)")
+    gif_fps: float = _f(3.0, "frames per simulated second in walk.gif (0: no GIF)")
     gif_size_px: tuple[int, int] = _f((240, 180), "size of each walk.gif panel (px)")
 
     stop_aim_tables_m: float = _f(
