@@ -4,7 +4,8 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test test-cluster lint bench bench-cluster configs clean wheel-check screenshots
+.PHONY: run test test-cluster lint bench bench-cluster configs clean wheel-check screenshots \
+	reproduce reproduce-walk walk-gif baseline
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -48,6 +49,16 @@ configs: $(STAMP)
 ## reproduce: run the thesis's experiment grid and the forgetting study, then the report
 reproduce: $(STAMP)
 	$(BIN)/biped reproduce
+
+## reproduce-walk: the chapter-8 walk study (20 ball positions x tables/gait), then the report
+reproduce-walk: $(STAMP)
+	$(BIN)/biped reproduce --study walk
+
+## walk-gif: regenerate docs/walk.gif (a walk to the ball at 1.5 m and the kick)
+walk-gif: $(STAMP)
+	rm -rf build/walk-gif
+	$(BIN)/biped walk --ball 1.5 0 --kick --results build/walk-gif -q
+	cp build/walk-gif/walk-tables-sagittal-*/walk.gif docs/walk.gif
 
 ## baseline: regenerate the CI regression baseline (tests/baseline.json) on purpose
 baseline: $(STAMP)

@@ -86,5 +86,5 @@ def kick_line(info: dict) -> str:
     if not k["touched"]:
         return "kick: the foot missed the ball; the robot stayed up"
     rolling = "" if k["ball_still"] else " (still rolling when the watch ended)"
-    return (f"kick: the {k['leg']} foot hit the ball, which rolled {k['roll_m']:.2f} m"
+    return (f"kick: the {k['leg']} foot touched the ball, which rolled {k['roll_m']:.2f} m"
             f"{rolling}; the robot stayed up")

@@ -7,14 +7,15 @@ weight), so the kick moves in five quasi-static keyframed phases, each a smooths
 the pelvis and the kicking ankle, both placed relative to the leading (stance) ankle and
 turned into joint targets by planar leg IK (soles flat, torso upright):
 
-1. shift: the pelvis moves forward over the leading sole's centre and down a little, so the
-   leading foot carries the weight;
+1. shift: the pelvis moves forward over the leading ankle and down a little, so the leading
+   foot carries the weight;
 2. lift: the trailing foot rises off the ground where it stood;
 3. swing: it swings forward past the stance foot, low, to a point ``walk.kick_through_m``
    past where the robot sees the ball's near surface (odometry and the last look), or as
    far as the leg reaches;
-4. back: it returns over its old footprint and is lowered onto it;
-5. stand: the pelvis moves back between the feet.
+4. back: it comes back and is put down beside the stance foot (a long swing back to its old
+   footprint pitched the robot over);
+5. stand: the robot straightens up on both feet, side by side.
 
 The balance terms of the walk (torso-pitch P, the ZMP compensator through the loaded
 ankles) act throughout. The fall test runs every step; a fall during the kick is reported.
@@ -42,6 +43,7 @@ class KickPlan:
     pelvis_x_m: float  # pelvis over the leading sole during the kick
     pelvis_z_m: float  # pelvis height above the ankles during the kick
     stand_z_m: float  # pelvis height standing split
+    end_z_m: float  # pelvis height standing at the end, feet side by side
 
 
 def leg_ik(geo: LegGeometry, dx_m: float, dz_m: float) -> kin.Leg:
@@ -65,7 +67,10 @@ def plan_kick(geo: LegGeometry, leading: str, dx_m: float, gap_est_m: float,
     pelvis_z = min(stand_z, math.sqrt(legs**2 - (dx_m + centre) ** 2)) - 0.04
     reach = math.sqrt(max(legs**2 - (pelvis_z - 0.03) ** 2, 0.0)) * 0.98 + centre
     hit = min(gap_est_m + through_m, reach)  # the kicking toe `through_m` past the surface
-    return KickPlan(leading, dx_m, hit, centre, pelvis_z, stand_z)
+    end_z = math.sqrt(legs**2 - centre**2) - 0.005
+    # the pelvis over the stance ankle, 0.03 m behind its sole's centre: the swinging leg
+    # carries the centre of mass forward (over the sole's centre, 4 of 20 kicks toppled)
+    return KickPlan(leading, dx_m, hit, 0.0, pelvis_z, stand_z, end_z)
 
 
 def kick_pose(geo: LegGeometry, kp: KickPlan, phase: str, b: float) -> dict[str, kin.Leg]:
@@ -74,12 +79,11 @@ def kick_pose(geo: LegGeometry, kp: KickPlan, phase: str, b: float) -> dict[str,
     px0, px1 = -kp.dx_m / 2, kp.pelvis_x_m
     lift = 0.05
     pelvis = {"shift": (lerp(px0, px1), lerp(kp.stand_z_m, kp.pelvis_z_m)),
-              "stand": (lerp(px1, px0), lerp(kp.pelvis_z_m, kp.stand_z_m))}.get(
-                  phase, (px1, kp.pelvis_z_m))
+              "stand": (px1, lerp(kp.pelvis_z_m, kp.end_z_m))}.get(phase, (px1, kp.pelvis_z_m))
     foot = {"shift": (-kp.dx_m, 0.0), "lift": (-kp.dx_m, lerp(0.0, lift)),
             "swing": (lerp(-kp.dx_m, kp.hit_x_m), lift - 0.02 * math.sin(math.pi * b)),
-            "back": (lerp(kp.hit_x_m, -kp.dx_m), lift),
-            "lower": (-kp.dx_m, lerp(lift, 0.0)), "stand": (-kp.dx_m, 0.0)}[phase]
+            "back": (lerp(kp.hit_x_m, 0.0), lift),
+            "lower": (0.0, lerp(lift, 0.0)), "stand": (0.0, 0.0)}[phase]
     px, pz = pelvis
     kicker = OTHER[kp.leading]
     return {kp.leading: leg_ik(geo, -px, pz),
@@ -131,5 +135,5 @@ def _record(world, kp: KickPlan, ball0, touched: bool, t0: float, fall: str | No
         "ball_still": ball_still,  # else still rolling after walk.kick_roll_max_s
         "seconds": float(world.sim_time_s - t0),
         "fell": fall is not None, "fall_reason": fall, "fell_in_phase": phase,
-        "aim_ankle_x_m": kp.hit_x_m,
+        "aim_ankle_x_m": kp.hit_x_m, "stance_dx_m": kp.dx_m,
     }

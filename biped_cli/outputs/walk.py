@@ -43,8 +43,12 @@ def write_workbook(path: Path, result: WalkResult, label: dict) -> None:
                    _num(s.step_m), _num(s.est_distance_m), _num(s.true_distance_m),
                    s.ball_found, _num(s.min_zmp_margin_m), _num(s.max_pitch_deg), s.fell])
     run = wb.create_sheet("Run")
+    kick = {} if result.kick is None else {
+        "kick_touched": result.kick["touched"], "kick_roll_m": _num(result.kick["roll_m"]),
+        "kick_fell": result.kick["fell"]}
     for k, v in {**label, "outcome": result.outcome, "stop_gap_m": _num(result.stop_gap_m),
-                 "falls": result.falls, "strides": len(result.strides)}.items():
+                 "falls": result.falls, "strides": sum(not s.fell for s in result.strides),
+                 **kick}.items():
         run.append([k, v])
     with atomic_path(path) as tmp:
         wb.save(tmp)
