@@ -53,3 +53,10 @@ class UnreachableError(BipedError):
     """The ball is behind, outside the view, too far or too far aside for a walk."""
 
     exit_code = 22
+
+
+class MissedError(BipedError):
+    """The robot stopped standing, but not in front of the ball: outside the stop band, or
+    the ball was touched and moved before the stop (the simulation's truth says so)."""
+
+    exit_code = 23

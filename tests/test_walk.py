@@ -179,3 +179,14 @@ def test_walks_on_the_tables_reach_every_ball_of_a_grid(config, tmp_path):
         assert res.outcome == "reached" and res.falls == 0, where
         assert lo <= res.stop_gap_m <= hi, f"{where}: gap {res.stop_gap_m:.3f} m"
         assert not res.ball_touched and res.ball_moved_m < 1e-3, where
+
+
+def test_a_walk_that_pushes_the_ball_is_missed_not_reached(cli, tmp_path):
+    """The continuous gait's swing reaches past its landing point: at this ball it pushes the
+    ball away before the stop. The robot stands, but it has not stopped in front of the ball."""
+    code, _, err = cli("walk", "--ball", "1.99", "0.05", "--trajectory", "gait",
+                       "--results", tmp_path, "-q")
+    assert code == 23 and err.count("\n") == 1 and "pushed" in err, err
+    (folder,) = tmp_path.glob("walk-gait-*")
+    info = json.loads((folder / "run.json").read_text())
+    assert info["outcome"] == "missed" and info["ball_touched"] and info["ball_moved_m"] > 0.01

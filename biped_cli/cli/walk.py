@@ -51,7 +51,8 @@ def walk(
 
     See the ball with the torso camera, reuse or learn the tables of that scenario, walk to it
     on the strides built from them (re-localizing it at every touchdown) and stop in front of
-    it (thesis 8.1 step 8). Exit codes: 0 reached, 20 fell, 21 ball lost, 22 unreachable.
+    it (thesis 8.1 step 8). Exit codes: 0 reached, 20 fell, 21 ball lost, 22 unreachable,
+    23 missed (stopped outside the band, or the ball was pushed).
     """
     from biped_cli.cli.app import _command_line
     from biped_cli.experiments.walk import WalkRequest, raise_for, run_walk
@@ -61,7 +62,7 @@ def walk(
     req = WalkRequest(tuple(ball), results, store or results / "lookup.sqlite", _command_line())
     outcome = run_walk(cfg, req, None if quiet else err.print)
     info = outcome.info
-    if not quiet and info["outcome"] in ("reached", "fell"):
+    if not quiet and info["outcome"] in ("reached", "fell", "missed"):
         t = info["timings_s"]
         out.print(
             f"{info['outcome']}: {info['strides']} strides, {info['distance_walked_m']:.2f} m "

@@ -27,6 +27,7 @@ from biped_cli.config import Config, dump_yaml
 from biped_cli.errors import (
     BallLostError,
     ConfigError,
+    MissedError,
     NotFoundError,
     UnreachableError,
     WalkFellError,
@@ -217,3 +218,9 @@ def raise_for(outcome: WalkOutcome) -> None:
         raise BallLostError(f"{reason}{where}")
     if info["outcome"] == "unreachable":
         raise UnreachableError(f"{info['reason']}{where}")
+    if info["outcome"] == "missed":
+        lo, hi = info["stop_band_m"]
+        why = (f"the ball was pushed {info['ball_moved_m']:.2f} m before the stop"
+               if info["ball_moved_m"] > 0.01 else
+               f"it stopped {info['stop_gap_m']:.2f} m from the ball, outside {lo}-{hi} m")
+        raise MissedError(f"the robot stopped standing but missed the ball: {why}{where}")

@@ -25,6 +25,8 @@ from biped_cli.locomotion.kick import kick
 from biped_cli.locomotion.records import TICK_FIELDS, WalkResult
 from biped_cli.sim.walkworld import Motors, WalkWorld
 
+MOVED_M = 0.01  # a ball that moved more than this (m) before the stop was pushed
+
 
 def motors(config: Config) -> Motors:
     """The walk's motor settings from the config."""
@@ -128,6 +130,9 @@ def _score(world, ctl, watch, radius, ball0, torso0, touched, t0) -> WalkResult:
     gap = float("nan") if ball1 is None else float(ball1[0] - radius - world.leading_toe_x())
     rows = np.array(ctl.rows, dtype=float).reshape(-1, len(TICK_FIELDS))
     outcome = "fell" if ctl.fall else ("ball_lost" if watch.lost else "reached")
+    lo, hi = watch.cfg.stop_band_m
+    if outcome == "reached" and ball0 is not None and (moved > MOVED_M or not lo <= gap <= hi):
+        outcome = "missed"  # it stopped, but not in front of an untouched ball
     reason = ctl.fall
     if reason is not None and abs(roll := world.torso_roll_deg()) > 10.0:
         reason += f", torso rolled {abs(roll):.0f} deg sideways"  # no ankle roll to catch it

@@ -87,7 +87,7 @@ def has_walks(results: Path) -> bool:
 
 def _row(kind: str, runs: list[dict], band) -> tuple[str, ...]:
     walked = [r for r in runs if r.get("strides")]
-    gaps = np.array([r["stop_gap_m"] for r in walked if r["outcome"] == "reached"])
+    gaps = np.array([r["stop_gap_m"] for r in walked if r["outcome"] in ("reached", "missed")])
     in_band = int(np.sum((gaps >= band[0]) & (gaps <= band[1])))
     mean = lambda key: float(np.mean([r[key] for r in walked])) if walked else None  # noqa: E731
     return (
