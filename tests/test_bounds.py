@@ -3,6 +3,9 @@ that would reach the filesystem or the store are checked before any work starts.
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import pytest
 
 from biped_cli.config import resolve
@@ -101,3 +104,21 @@ def test_bad_numbers_and_names_on_the_command_line(cli, tmp_path, args):
     code, _, err = cli(*args, "--results", str(tmp_path / "r"))
     assert code == 2 and err.count("\n") == 1 and "Traceback" not in err, err
     assert not (tmp_path / "r").exists()
+
+
+@pytest.mark.parametrize("args, message", [
+    (("--camera-pitch", "200", "--camera-height", "1"), "--camera-pitch must be in [-89, 89]"),
+    (("--camera-pitch", "20", "--camera-height", "-1"), "--camera-height must be > 0"),
+])
+def test_a_photo_camera_out_of_range_is_refused(cli, tmp_path, args, message):
+    photo = next((Path(__file__).parent / "data" / "photos").glob("*.jpg"))
+    code, _, err = cli("detect", "--scene", photo, *args, "--results", tmp_path / "r")
+    assert code == 2 and message in err and err.count("\n") == 1, err
+    assert not (tmp_path / "r").exists()
+
+
+def test_a_config_that_is_not_a_regular_file_says_so(cli, tmp_path):
+    fifo = tmp_path / "c.yaml"
+    os.mkfifo(fifo)
+    code, _, err = cli("config", "--config", fifo)
+    assert code == 2 and "not a regular file" in err and err.count("\n") == 1

@@ -223,6 +223,8 @@ class _StrictLoader(yaml.SafeLoader):
 def read_yaml(path: Path) -> dict:
     """Read one config file; every failure is a one-line ``ConfigError``."""
     path = Path(path)
+    if path.exists() and not path.is_file():
+        raise ConfigError(f"config file {path} is not a regular file; pass a YAML file")
     if not path.is_file():
         raise ConfigError(f"config file {path} does not exist (see configs/ for examples)")
     if path.stat().st_size > MAX_CONFIG_BYTES:

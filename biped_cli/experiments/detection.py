@@ -94,8 +94,12 @@ def resolve_camera(cfg: VisionConfig, camera_params: dict | None) -> scene.Camer
     if params:
         names = {"height_m": "camera_height_m", "pitch_deg": "camera_pitch_deg",
                  "forward_m": "camera_forward_m"}
-        return scene.default_camera(replace(cfg, **{names[k]: float(v) for k, v in
-                                                     params.items()}))
+        posed = replace(cfg, **{names[k]: float(v) for k, v in params.items()})
+        problems = posed.validate()  # the same ranges as the config's (pitch, height)
+        if problems:
+            raise ConfigError(problems[0].replace("vision.camera_", "--camera-")
+                              .replace("_deg", "").replace("_m ", " "))
+        return scene.default_camera(posed)
     if source == "default":
         return scene.default_camera(cfg)
     if source == "urdf":
