@@ -17,6 +17,7 @@ def asset_path(name: str) -> Path:
     return DATA_DIR / name
 
 
-def urdf_path() -> Path:
-    """The shipped robot model (a copy of the repository's ``urdf/biped.urdf``)."""
-    return asset_path(URDF_NAME)
+def urdf_path(name: str = URDF_NAME) -> Path:
+    """A shipped robot model (a copy of the repository's ``urdf/<name>``; the thesis robot by
+    default)."""
+    return asset_path(name)

@@ -35,9 +35,15 @@ def walk(
     config: ConfigFile = None,
     results: Results = Path("results"),
     store: Store = None,
+    robot: Annotated[str | None, opt(
+        "thesis10 (the thesis robot on the learned tables) or biped12 (12 DOF, beyond the "
+        f"thesis: balances itself, turns) {from_config('walk.robot')}.", "ROBOT")] = None,
     guide: Annotated[str | None, opt(
-        f"sagittal (a labelled planarizing guide) or none {from_config('walk.guide')}.",
-        "GUIDE")] = None,
+        "auto (the robot's own), sagittal (a labelled planarizing guide) or none "
+        f"{from_config('walk.guide')}.", "GUIDE")] = None,
+    push: Annotated[float | None, opt(
+        "biped12: push the torso with this horizontal impulse (N s) once, at a time and "
+        "direction drawn from the seed.", "N_S", min=0.0, max=50.0)] = None,
     trajectory: Annotated[str | None, opt(
         "tables (strides from the learned tables) or gait (the continuous thesis gait, the "
         f"ablation) {from_config('walk.trajectory')}.", "KIND")] = None,
@@ -58,15 +64,19 @@ def walk(
     from biped_cli.experiments.walk import WalkRequest, raise_for, run_walk
 
     cfg = resolve(config, {"run": {"seed": seed},
-                           "walk": {"guide": guide, "trajectory": trajectory, "kick": kick}})
-    req = WalkRequest(tuple(ball), results, store or results / "lookup.sqlite", _command_line())
+                           "walk": {"robot": robot, "guide": guide, "trajectory": trajectory,
+                                    "kick": kick}})
+    req = WalkRequest(tuple(ball), results, store or results / "lookup.sqlite", _command_line(),
+                      push)
     outcome = run_walk(cfg, req, None if quiet else err.print)
     info = outcome.info
     if not quiet and info["outcome"] in ("reached", "fell", "missed"):
         t = info["timings_s"]
+        heading = ("" if "heading_error_deg" not in info else
+                   f", heading error {info['heading_error_deg']:+.1f} deg")
         out.print(
             f"{info['outcome']}: {info['strides']} strides, {info['distance_walked_m']:.2f} m "
-            f"walked, stop gap {info['stop_gap_m']:.3f} m, falls {info['falls']} "
+            f"walked, stop gap {info['stop_gap_m']:.3f} m{heading}, falls {info['falls']} "
             f"(guide {info['guide']}, trajectory {info['trajectory']}); walk "
             f"{t['walk_s']:.2f} s wall for {t['simulated_s']:.1f} s simulated"
         )

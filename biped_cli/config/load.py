@@ -183,6 +183,7 @@ def validate(cfg: Config) -> Config:
                 f"(below the goal state {final} of joint {name}), got [{lo}, {hi}]"
             )
     problems += cfg.physics.validate() + cfg.vision.validate() + cfg.walk.validate()
+    problems += cfg.free.validate()
     if problems:
         raise ConfigError(problems[0])
     for j in cfg.joints.values():

@@ -13,6 +13,7 @@ import json
 from dataclasses import dataclass, field
 from typing import Any
 
+from biped_cli.config.freewalk import FreeWalkConfig
 from biped_cli.config.physics import PhysicsConfig
 from biped_cli.config.vision import VisionConfig
 from biped_cli.config.walk import WalkConfig
@@ -144,6 +145,7 @@ class Config:
     physics: PhysicsConfig = field(default_factory=PhysicsConfig)
     vision: VisionConfig = field(default_factory=VisionConfig)
     walk: WalkConfig = field(default_factory=WalkConfig)
+    free: FreeWalkConfig = field(default_factory=FreeWalkConfig)
 
     @property
     def reward_rate(self) -> float:

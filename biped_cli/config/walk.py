@@ -10,7 +10,11 @@ from dataclasses import dataclass, field
 from typing import Any
 
 TRAJECTORIES = ("tables", "gait")
-GUIDES = ("sagittal", "none")
+GUIDES = ("auto", "sagittal", "none")
+ROBOTS = ("thesis10", "biped12")
+# the guide each robot walks with when walk.guide is auto: the thesis robot cannot balance
+# sideways (no ankle roll), the 12-DOF robot balances itself
+ROBOT_GUIDE = {"thesis10": "sagittal", "biped12": "none"}
 
 
 def _f(default: Any, help: str, source: str = "our choice (measured, docs/walk.md)") -> Any:
@@ -24,9 +28,14 @@ class WalkConfig:
 
     period_s: float = _f(1.6, "gait period of the walk (s); the waypoints keep their share",
                          "App. D gait (0.8 s) slowed for this 42 kg robot, measured")
+    robot: str = _f("thesis10", "thesis10 (the thesis's 10-DOF legs, on the sagittal guide, "
+                    "walking the learned tables) or biped12 (12 DOF, beyond the thesis: ankle "
+                    "roll, balances itself and turns; the free walker, free: settings)",
+                    "thesis 3.1 / Table 3.2; README The free walk")
     trajectory: str = _f("tables", "tables (learned lookup tables -> strides) or gait (the "
                          "continuous thesis gait, the ablation)", "thesis 8.1; docs/walk.md")
-    guide: str = _f("sagittal", "sagittal (planarizing guide) or none (falls sideways: no ankle "
+    guide: str = _f("auto", "auto (the robot's own: sagittal for thesis10, none for biped12), "
+                    "sagittal (planarizing guide) or none (thesis10 falls sideways: no ankle "
                     "roll)", "urdf/README.md")
     table_strides: int = _f(50, "learning episodes per segment table", "thesis 9.3.2 strides")
     position_gain: float = _f(0.3, "motor position gain while walking")
@@ -113,7 +122,12 @@ class WalkConfig:
         if self.trajectory not in TRAJECTORIES:
             problems.append(f"walk.trajectory must be tables or gait, got {self.trajectory!r}")
         if self.guide not in GUIDES:
-            problems.append(f"walk.guide must be sagittal or none, got {self.guide!r}")
+            problems.append(f"walk.guide must be auto, sagittal or none, got {self.guide!r}")
+        if self.robot not in ROBOTS:
+            problems.append(f"walk.robot must be thesis10 or biped12, got {self.robot!r}")
+        elif self.robot == "biped12" and self.guide == "sagittal":
+            problems.append("walk.guide sagittal is for robot thesis10: biped12 balances "
+                            "itself (use --guide none or auto)")
         positive = ("period_s", "position_gain", "max_joint_speed_rad_s", "stop_s",
                     "touchdown_force_n", "max_walk_s", "max_range_m", "zmp_filter_s",
                     "fall_min_torso_z_m", "fall_max_pitch_deg", "default_step_m", "ball_mass_kg",
@@ -137,6 +151,11 @@ class WalkConfig:
         if not all(16 <= v <= 1280 for v in self.gif_size_px):
             problems.append(f"walk.gif_size_px must be 16..1280 px each, got {self.gif_size_px}")
         return problems
+
+    @property
+    def guide_mode(self) -> str:
+        """The guide this walk uses: walk.guide, with auto resolved by the robot."""
+        return ROBOT_GUIDE.get(self.robot, "sagittal") if self.guide == "auto" else self.guide
 
     @property
     def aim_gap_m(self) -> float:

@@ -52,6 +52,7 @@ class WalkRequest:
     results: Path
     store: Path
     command: str = "biped walk"
+    push_ns: float | None = None  # free walk: a push of this impulse (N s), drawn from the seed
 
 
 @dataclass(frozen=True)
@@ -92,7 +93,8 @@ def folder_name(config: Config, xy) -> str:
     """``walk-<trajectory>-<guide>-x<X>-y<Y>-s<seed>-<hash of the config as asked>``."""
     digest = hashlib.sha256(dump_yaml(config).encode()).hexdigest()[:8]
     w = config.walk
-    return f"walk-{w.trajectory}-{w.guide}-x{xy[0]:.2f}-y{xy[1]:.2f}-s{config.run.seed}-{digest}"
+    return (f"walk-{w.trajectory}-{w.guide_mode}-x{xy[0]:.2f}-y{xy[1]:.2f}-s{config.run.seed}"
+            f"-{digest}")
 
 
 def reference(config: Config, store: Path) -> tuple[Reference, float, dict]:
@@ -135,13 +137,19 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
     say = say or (lambda line: None)
     xy = check_ball(config, req.ball_xy)
     req = dataclasses.replace(req, ball_xy=xy)
+    if config.walk.robot == "biped12":
+        from biped_cli.experiments.freewalk import run_free_walk
+
+        return WalkOutcome(*run_free_walk(config, req, xy, req.push_ns, say))
+    if req.push_ns:
+        raise ConfigError("--push is for the free walk: add --robot biped12")
     results = ensure_writable(req.results)
     started, timings = now(), {}
     # named by what was asked (the scenario comes from the sighting), so a plan knows it
     folder = results / folder_name(config, xy)
     config, info = see(config, req, timings)
     w = config.walk
-    info.update(guide=w.guide, trajectory=w.trajectory, ball_xy_m=list(xy), phase="none",
+    info.update(guide=w.guide_mode, trajectory=w.trajectory, ball_xy_m=list(xy), phase="none",
                 stop_band_m=list(w.stop_band_m))
     if w.kick:  # asked for; tried only after a reached stop (then replaced by its record)
         info.update(kick=None, kick_roll_m=None, kick_fell=None)
@@ -164,7 +172,7 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
         info.update(_walk_info(result), **metrics.summary(result, ref))
     with atomic_dir(folder) as tmp:
         t0 = time.perf_counter()
-        label = {"guide": w.guide, "trajectory": w.trajectory, "phase": info["phase"]}
+        label = {"guide": w.guide_mode, "trajectory": w.trajectory, "phase": info["phase"]}
         if result is not None:
             write_walk_outputs(tmp, result, label, xy, config.vision.ball_radius_m,
                                result.foot_m, w.tick_decimation, w.gif_fps)
@@ -211,6 +219,8 @@ def raise_for(outcome: WalkOutcome) -> None:
     if info["outcome"] == "fell":
         raise WalkFellError(f"the robot fell ({info['fall_reason']}) after "
                             f"{info['strides']} steps{where}")
+    if info["outcome"] == "missed" and info.get("reason"):
+        raise MissedError(f"the robot missed the ball: {info['reason']}{where}")
     if info["outcome"] == "ball_lost":
         reason = info.get("reason") or (
             f"the ball was lost from the camera's view after {info['strides']} strides; the "

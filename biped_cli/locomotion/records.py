@@ -6,6 +6,7 @@ Workbooks, CSV and plots are rendered from these afterwards (``outputs.walk``).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import Enum
 
 import numpy as np
 
@@ -64,3 +65,61 @@ class WalkResult:
     def falls(self) -> int:
         """Number of falls (0 or 1: a fall ends the walk)."""
         return int(self.fall_reason is not None)
+
+
+class Outcome(str, Enum):
+    """How a walk ended; ``errors.WALK_EXIT`` maps each to the CLI's exit code."""
+
+    REACHED = "reached"
+    FELL = "fell"
+    BALL_LOST = "ball_lost"
+    UNREACHABLE = "unreachable"
+    MISSED = "missed"
+
+
+@dataclass
+class FreeStride:
+    """One step of the free walk: the swing of ``leg`` until its touchdown."""
+
+    stride: int
+    leg: str
+    start_s: float
+    end_s: float = float("nan")
+    foot_true: tuple[float, float, float] = (float("nan"),) * 3  # x, y (m), yaw (deg)
+    foot_est: tuple[float, float, float] = (float("nan"),) * 3  # the robot's belief
+    step_m: float = float("nan")  # true ankle-to-ankle distance at the touchdown
+    adjusted_m: float = 0.0  # capture-point step adjustment of this landing
+    looked: bool = False
+    ball_found: bool = False
+    est_gap_m: float = float("nan")  # the robot's estimate of the distance still to walk
+    min_zmp_margin_m: float = float("inf")  # CoP inside the soles' support polygon
+    max_tilt_deg: float = 0.0
+    fell: bool = False
+
+
+@dataclass
+class FreeWalkResult:
+    """The outcome of a free walk and its records."""
+
+    outcome: Outcome
+    reason: str | None
+    strides: list[FreeStride]
+    ticks: dict[str, np.ndarray]
+    stages: list[str]
+    stop_gap_m: float
+    heading_error_deg: float
+    ball_moved_m: float
+    ball_touched: bool
+    distance_walked_m: float
+    sim_s: float
+    wall_s: float
+    looks: list
+    film: list
+    push: dict | None
+    turned_deg: float
+    foot_m: tuple[float, float, float]  # sole ahead of / behind the ankle, half width (m)
+
+    @property
+    def falls(self) -> int:
+        """Number of falls (0 or 1: a fall ends the walk)."""
+        return int(self.outcome is Outcome.FELL)

@@ -95,7 +95,7 @@ def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
     cfg = config.walk
     radius = config.vision.ball_radius_m
     t0 = time.perf_counter()
-    with WalkWorld(config.physics, motors(config), cfg.guide == "sagittal") as world:
+    with WalkWorld(config.physics, motors(config), cfg.guide_mode == "sagittal") as world:
         if ball_xy_m is not None:
             world.add_ball(float(ball_xy_m[0]), float(ball_xy_m[1]), radius, cfg.ball_mass_kg)
         target = None if seen_ball_x_m is None else seen_ball_x_m - radius - cfg.aim_gap_m

@@ -14,15 +14,21 @@ from biped_cli.assets import urdf_path
 from biped_cli.errors import ModelError
 
 LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee_pitch", "ankle_pitch")
+# the shipped robots: the thesis's 10-DOF legs, and the 12-DOF variant beyond the thesis
+# (ankle roll, hip roll both ways, a wide stance; urdf/README.md)
+ROBOTS = {"thesis10": "biped.urdf", "biped12": "biped12.urdf"}
 SIDES = ("left", "right")
 JOINT_NAMES = tuple(f"{side}_{j}" for side in SIDES for j in LEG_JOINTS)
 REQUIRED_LINKS = ("left_foot", "right_foot", "camera_link")
 
 
-def resolve_urdf(path: str | None) -> Path:
-    """The URDF to load: the shipped model for None, else ``path`` (relative to the cwd)."""
+def resolve_urdf(path: str | None, robot: str = "thesis10") -> Path:
+    """The URDF to load: the shipped model of ``robot`` for None, else ``path`` (relative to
+    the cwd)."""
     if path is None:
-        return urdf_path()
+        if robot not in ROBOTS:
+            raise ModelError(f"unknown robot {robot!r}; choose one of {', '.join(ROBOTS)}")
+        return urdf_path(ROBOTS[robot])
     p = Path(path).expanduser()
     if p.is_file():
         return p.resolve()

@@ -43,12 +43,12 @@ class Contact:
 class Simulator:
     """One robot on a plane in its own PyBullet DIRECT client."""
 
-    def __init__(self, physics: PhysicsConfig) -> None:
+    def __init__(self, physics: PhysicsConfig, robot: str = "thesis10") -> None:
         problems = physics.validate()
         if problems:
             raise ConfigError("; ".join(problems))
         self.physics = physics
-        urdf = resolve_urdf(physics.urdf)
+        urdf = resolve_urdf(physics.urdf, robot)
         check_urdf(urdf)
         self._p = connect()
         p = self._p
@@ -70,6 +70,7 @@ class Simulator:
             self.close()
             raise ModelError(f"PyBullet could not load the URDF file {urdf}") from None
         self._index_model(urdf)
+        self._exclude_through_shapeless()
         self._mass_links = [-1] + list(range(p.getNumJoints(self._robot)))
         self._masses = np.array([p.getDynamicsInfo(self._robot, i)[0] for i in self._mass_links])
         self._apply_dynamics()
@@ -107,7 +108,9 @@ class Simulator:
             raise ModelError(
                 f"URDF {urdf} lacks link {missing[0]}; it has: {', '.join(self._link)}"
             )
-        self._indices = [self._joint[n] for n in JOINT_NAMES]
+        # every actuated joint in model order: the thesis's ten, and any the model adds
+        self.joint_names = tuple(self._joint)
+        self._indices = [self._joint[n] for n in self.joint_names]
         for side in SIDES:
             for name, cap in self.physics.effort_limits_n_m.by_joint(side).items():
                 urdf_cap = self._effort[name]
@@ -124,8 +127,21 @@ class Simulator:
         p.changeDynamics(self._plane, -1, lateralFriction=ph.lateral_friction, **contact)
         for link in self._mass_links:
             p.changeDynamics(self._robot, link, lateralFriction=ph.lateral_friction, **contact)
-        for name in JOINT_NAMES:
+        for name in self.joint_names:
             p.changeDynamics(self._robot, self._joint[name], jointDamping=ph.joint_damping_n_m_s)
+
+    def _exclude_through_shapeless(self) -> None:
+        """No collision between two links joined through a link without a collision shape
+        (biped12's shank and foot around the ankle-roll link): they are adjacent in the
+        mechanism, as parent and child are."""
+        p, r = self._p, self._robot
+        for j in range(p.getNumJoints(r)):
+            parent = p.getJointInfo(r, j)[16]
+            if parent < 0 or p.getCollisionShapeData(r, parent):
+                continue
+            grand = p.getJointInfo(r, parent)[16]
+            if p.getCollisionShapeData(r, j) and (grand < 0 or p.getCollisionShapeData(r, grand)):
+                p.setCollisionFilterPair(r, r, j, grand, 0)
 
     def joint_index(self, name: str) -> int:
         """PyBullet index of a named joint; ModelError naming the known joints otherwise."""
@@ -220,7 +236,7 @@ class Simulator:
     def joint_angles_deg(self) -> dict[str, float]:
         """Measured angle (deg) of every actuated joint, by URDF name."""
         states = self._p.getJointStates(self._robot, self._indices)
-        return {n: math.degrees(s[0]) for n, s in zip(JOINT_NAMES, states)}
+        return {n: math.degrees(s[0]) for n, s in zip(self.joint_names, states)}
 
     def joint_angle_deg(self, name: str) -> float:
         """Measured angle (deg) of one joint."""

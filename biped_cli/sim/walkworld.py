@@ -16,7 +16,7 @@ import numpy as np
 
 from biped_cli.config.physics import PhysicsConfig
 from biped_cli.sim.client import pybullet
-from biped_cli.sim.model import JOINT_NAMES, SIDES
+from biped_cli.sim.model import SIDES
 from biped_cli.sim.simulator import Simulator
 
 
@@ -72,8 +72,9 @@ class FootLoads:
 class WalkWorld(Simulator):
     """The robot standing upright on both feet, ankles at x = 0, optionally guided."""
 
-    def __init__(self, physics: PhysicsConfig, motors: Motors, guide: bool) -> None:
-        super().__init__(physics)
+    def __init__(self, physics: PhysicsConfig, motors: Motors, guide: bool,
+                 robot: str = "thesis10") -> None:
+        super().__init__(physics, robot)
         self.motors = motors
         p = self._p
         self._foot = {s: self._link[f"{s}_foot"] for s in SIDES}
@@ -81,11 +82,11 @@ class WalkWorld(Simulator):
         y = p.getLinkState(self._robot, self._foot["left"], computeForwardKinematics=1)[0][1]
         shape = p.getCollisionShapeData(self._robot, self._foot["left"])[0]
         centre_x = self._centre_offset_x("left")
-        self.place({n: 0.0 for n in JOINT_NAMES}, "left_foot", (centre_x, y))
+        self.place({n: 0.0 for n in self.joint_names}, "left_foot", (centre_x, y))
         self.geometry = self._measure(shape[3])
         if guide:
             self.add_sagittal_guide()
-        self.drive({n: 0.0 for n in JOINT_NAMES})
+        self.drive({n: 0.0 for n in self.joint_names})
         self._ball: int | None = None
 
     def _centre_offset_x(self, side: str) -> float:
@@ -131,7 +132,7 @@ class WalkWorld(Simulator):
     def joint_angles_rad(self) -> dict[str, float]:
         """Encoder angles (rad) of every actuated joint."""
         states = self._p.getJointStates(self._robot, self._indices)
-        return {n: s[0] for n, s in zip(JOINT_NAMES, states)}
+        return {n: s[0] for n, s in zip(self.joint_names, states)}
 
     def torso_pitch(self) -> tuple[float, float]:
         """IMU: torso pitch (rad, + leaning forward) and pitch rate (rad/s)."""

@@ -82,98 +82,129 @@ LIM = {
 }
 
 HERE = Path(__file__).resolve().parent
-HEADER = (HERE / "header.xml").read_text()
 
-out = [HEADER]
-out.append('  <material name="torso_grey"><color rgba="0.55 0.57 0.6 1"/></material>\n')
-out.append('  <material name="leg_blue"><color rgba="0.1 0.3 0.7 1"/></material>\n')
-out.append('  <material name="foot_dark"><color rgba="0.15 0.15 0.15 1"/></material>\n')
-out.append('  <material name="camera_black"><color rgba="0 0 0 1"/></material>\n')
-out.append(
-    '  <link name="torso">\n'
-    + inertial(m_torso, (0, 0, 0), box_inertia(m_torso, *TORSO))
-    + geom("box", (0, 0, 0), TORSO, "torso_grey")
-    + "  </link>\n"
-)
-cam_size = (0.03, 0.06, 0.04)
-out.append(
-    '  <link name="camera_link">\n'
-    + inertial(CAM_KG, (0, 0, 0), box_inertia(CAM_KG, *cam_size))
-    + geom("box", (0, 0, 0), cam_size, "camera_black", collision=False)
-    + "  </link>\n"
-)
-cam_pitch = math.radians(45)  # sees the ground 0.5-2.5 m ahead (ball detection)
-out.append(
-    '  <joint name="camera_mount" type="fixed">\n    <parent link="torso"/>\n'
-    '    <child link="camera_link"/>\n'
-    f'    <origin xyz="{f(TORSO[0] / 2 + cam_size[0] / 2)} 0 {f(TORSO[2] / 4)}" rpy="0 {f(cam_pitch)} 0"/>\n'
-    "  </joint>\n"
-)
-hip_z = -TORSO[2] / 2
-small = box_inertia(HIP_LINK_KG, 0.05, 0.05, 0.05)
-for side, s in (("left", 1), ("right", -1)):
-    p = side + "_"
-    # mirrored axes: positive roll = abduction, positive yaw = external (toe-out) rotation
-    ax = {
-        "hip_yaw": f"0 0 {s}",
-        "hip_roll": f"{s} 0 0",
-        "hip_pitch": "0 -1 0",
-        "knee_pitch": "0 1 0",
-        "ankle_pitch": "0 -1 0",
-    }
-    out.append(
-        f'  <link name="{p}hip_yaw_link">\n'
-        + inertial(HIP_LINK_KG, (0, 0, 0), small)
-        + "  </link>\n"
-    )
-    out.append(
-        f'  <link name="{p}hip_roll_link">\n'
-        + inertial(HIP_LINK_KG, (0, 0, 0), small)
-        + "  </link>\n"
-    )
-    coll_len = THIGH_L - THIGH_COLL_GAP
-    out.append(
-        f'  <link name="{p}thigh">\n'
-        + inertial(m_thigh, (0, 0, -THIGH_L / 2), cyl_inertia(m_thigh, THIGH_R, THIGH_L))
-        + geom("cyl", (0, 0, -THIGH_L / 2), (THIGH_R, THIGH_L), "leg_blue", collision=False)
-        + geom("cyl", (0, 0, -THIGH_COLL_GAP - coll_len / 2), (THIGH_R, coll_len), visual=False)
-        + "  </link>\n"
-    )
-    out.append(
-        f'  <link name="{p}shank">\n'
-        + inertial(m_shank, (0, 0, -SHANK_L / 2), cyl_inertia(m_shank, SHANK_R, SHANK_L))
-        + geom("cyl", (0, 0, -SHANK_L / 2), (SHANK_R, SHANK_L), "leg_blue")
-        + "  </link>\n"
-    )
-    fc = (FOOT_X, -s * FOOT_MEDIAL, -FOOT[2] / 2)
-    out.append(
-        f'  <link name="{p}foot">\n'
-        + inertial(m_foot, fc, box_inertia(m_foot, *FOOT))
-        + geom("box", fc, FOOT, "foot_dark")
-        + "  </link>\n"
-    )
+# The robots: the thesis's 10-DOF legs, and a 12-DOF variant that goes beyond the thesis
+# (Table 3.2 has no ankle roll): ankle roll +-30 deg, hip roll +-45 deg and a stance wide
+# enough to turn in (soles centred under the ankles, hips at +-0.11 m: 130 mm between the soles).
+ROBOTS = {
+    "thesis10": dict(file="biped.urdf", header="header.xml", hip_y=HIP_Y,
+                     foot_medial=FOOT_MEDIAL, hip_roll=LIM["hip_roll"], ankle_roll=None,
+                     cam_pitch_deg=45),
+    "biped12": dict(file="biped12.urdf", header="header12.xml", hip_y=0.11, foot_medial=0.0,
+                    hip_roll=(-45, 45, 150, 6.0), ankle_roll=(-30, 30, 100, 6.0),
+                    cam_pitch_deg=35),
+}
+ANKLE_LINK_KG = 0.1  # biped12: the ankle-roll motor link, taken from the shank's mass
 
-    def J(n, parent, child, xyz):
-        lo, hi, eff, vel = LIM[n]
-        return joint(p + n, parent, child, xyz, ax[n], lo, hi, eff, vel)
 
-    out.append(J("hip_yaw", "torso", f"{p}hip_yaw_link", (0, s * HIP_Y, hip_z)))
-    out.append(J("hip_roll", f"{p}hip_yaw_link", f"{p}hip_roll_link", (0, 0, 0)))
-    out.append(J("hip_pitch", f"{p}hip_roll_link", f"{p}thigh", (0, 0, 0)))
-    out.append(J("knee_pitch", f"{p}thigh", f"{p}shank", (0, 0, -THIGH_L)))
-    out.append(J("ankle_pitch", f"{p}shank", f"{p}foot", (0, 0, -SHANK_L)))
-out.append("</robot>\n")
-TEXT = "".join(out)
-# the repository copy and the package-data copy a wheel carries; tests check they are equal
-(HERE.parent / "biped.urdf").write_text(TEXT)
-(HERE.parent.parent / "biped_cli" / "data" / "biped.urdf").write_text(TEXT)
-print(
-    "masses",
-    m_torso,
-    m_thigh,
-    m_shank,
-    m_foot,
-    "total",
-    m_torso + CAM_KG + 2 * (2 * HIP_LINK_KG + m_thigh + m_shank + m_foot),
-)
-print("radii", THIGH_R, SHANK_R)
+def build(robot):
+    """The URDF text of one robot of ``ROBOTS``."""
+    v = ROBOTS[robot]
+    lim = dict(LIM, hip_roll=v["hip_roll"])
+    if v["ankle_roll"] is not None:
+        lim["ankle_roll"] = v["ankle_roll"]
+    shank_kg = m_shank - (ANKLE_LINK_KG if v["ankle_roll"] else 0.0)
+    out = [(HERE / v["header"]).read_text()]
+    out.append('  <material name="torso_grey"><color rgba="0.55 0.57 0.6 1"/></material>\n')
+    out.append('  <material name="leg_blue"><color rgba="0.1 0.3 0.7 1"/></material>\n')
+    out.append('  <material name="foot_dark"><color rgba="0.15 0.15 0.15 1"/></material>\n')
+    out.append('  <material name="camera_black"><color rgba="0 0 0 1"/></material>\n')
+    out.append(
+        '  <link name="torso">\n'
+        + inertial(m_torso, (0, 0, 0), box_inertia(m_torso, *TORSO))
+        + geom("box", (0, 0, 0), TORSO, "torso_grey")
+        + "  </link>\n"
+    )
+    cam_size = (0.03, 0.06, 0.04)
+    out.append(
+        '  <link name="camera_link">\n'
+        + inertial(CAM_KG, (0, 0, 0), box_inertia(CAM_KG, *cam_size))
+        + geom("box", (0, 0, 0), cam_size, "camera_black", collision=False)
+        + "  </link>\n"
+    )
+    # thesis10: sees the ground 0.5-2.5 m ahead; biped12 (lower, walking): 0.5 m to beyond 4 m
+    cam_pitch = math.radians(v["cam_pitch_deg"])
+    out.append(
+        '  <joint name="camera_mount" type="fixed">\n    <parent link="torso"/>\n'
+        '    <child link="camera_link"/>\n'
+        f'    <origin xyz="{f(TORSO[0] / 2 + cam_size[0] / 2)} 0 {f(TORSO[2] / 4)}" rpy="0 {f(cam_pitch)} 0"/>\n'
+        "  </joint>\n"
+    )
+    hip_z = -TORSO[2] / 2
+    small = box_inertia(HIP_LINK_KG, 0.05, 0.05, 0.05)
+    for side, s in (("left", 1), ("right", -1)):
+        p = side + "_"
+        # mirrored axes: positive roll = abduction, positive yaw = external (toe-out) rotation,
+        # positive ankle roll = eversion (the sole turns outward)
+        ax = {
+            "hip_yaw": f"0 0 {s}",
+            "hip_roll": f"{s} 0 0",
+            "hip_pitch": "0 -1 0",
+            "knee_pitch": "0 1 0",
+            "ankle_pitch": "0 -1 0",
+            "ankle_roll": f"{s} 0 0",
+        }
+        out.append(
+            f'  <link name="{p}hip_yaw_link">\n'
+            + inertial(HIP_LINK_KG, (0, 0, 0), small)
+            + "  </link>\n"
+        )
+        out.append(
+            f'  <link name="{p}hip_roll_link">\n'
+            + inertial(HIP_LINK_KG, (0, 0, 0), small)
+            + "  </link>\n"
+        )
+        coll_len = THIGH_L - THIGH_COLL_GAP
+        out.append(
+            f'  <link name="{p}thigh">\n'
+            + inertial(m_thigh, (0, 0, -THIGH_L / 2), cyl_inertia(m_thigh, THIGH_R, THIGH_L))
+            + geom("cyl", (0, 0, -THIGH_L / 2), (THIGH_R, THIGH_L), "leg_blue", collision=False)
+            + geom("cyl", (0, 0, -THIGH_COLL_GAP - coll_len / 2), (THIGH_R, coll_len), visual=False)
+            + "  </link>\n"
+        )
+        out.append(
+            f'  <link name="{p}shank">\n'
+            + inertial(shank_kg, (0, 0, -SHANK_L / 2), cyl_inertia(shank_kg, SHANK_R, SHANK_L))
+            + geom("cyl", (0, 0, -SHANK_L / 2), (SHANK_R, SHANK_L), "leg_blue")
+            + "  </link>\n"
+        )
+        if v["ankle_roll"] is not None:
+            out.append(
+                f'  <link name="{p}ankle_link">\n'
+                + inertial(ANKLE_LINK_KG, (0, 0, 0), box_inertia(ANKLE_LINK_KG, 0.04, 0.04, 0.04))
+                + "  </link>\n"
+            )
+        fc = (FOOT_X, -s * v["foot_medial"], -FOOT[2] / 2)
+        out.append(
+            f'  <link name="{p}foot">\n'
+            + inertial(m_foot, fc, box_inertia(m_foot, *FOOT))
+            + geom("box", fc, FOOT, "foot_dark")
+            + "  </link>\n"
+        )
+
+        def J(n, parent, child, xyz):
+            lo, hi, eff, vel = lim[n]
+            return joint(p + n, parent, child, xyz, ax[n], lo, hi, eff, vel)
+
+        out.append(J("hip_yaw", "torso", f"{p}hip_yaw_link", (0, s * v["hip_y"], hip_z)))
+        out.append(J("hip_roll", f"{p}hip_yaw_link", f"{p}hip_roll_link", (0, 0, 0)))
+        out.append(J("hip_pitch", f"{p}hip_roll_link", f"{p}thigh", (0, 0, 0)))
+        out.append(J("knee_pitch", f"{p}thigh", f"{p}shank", (0, 0, -THIGH_L)))
+        if v["ankle_roll"] is None:
+            out.append(J("ankle_pitch", f"{p}shank", f"{p}foot", (0, 0, -SHANK_L)))
+        else:
+            out.append(J("ankle_pitch", f"{p}shank", f"{p}ankle_link", (0, 0, -SHANK_L)))
+            out.append(J("ankle_roll", f"{p}ankle_link", f"{p}foot", (0, 0, 0)))
+    out.append("</robot>\n")
+    return "".join(out)
+
+
+if __name__ == "__main__":
+    for name, robot in ROBOTS.items():
+        text = build(name)
+        # the repository copy and the package-data copy a wheel carries; tests check they match
+        (HERE.parent / robot["file"]).write_text(text)
+        (HERE.parent.parent / "biped_cli" / "data" / robot["file"]).write_text(text)
+    print("masses", m_torso, m_thigh, m_shank, m_foot,
+          "total", m_torso + CAM_KG + 2 * (2 * HIP_LINK_KG + m_thigh + m_shank + m_foot))
+    print("radii", THIGH_R, SHANK_R)

@@ -1,0 +1,106 @@
+"""The free walker's eyes: the torso camera's live view, searched and localized with the
+robot's own estimate of where its camera is (x, y and heading from the odometry of the feet,
+height and attitude from the encoders and the IMU).
+
+The frame is rendered from where the camera really is; the ball found in it is localized
+through the camera model at the *estimated* pose, so the ball's position carries the robot's
+own errors, in the robot's own (odometry) frame. The range comes from the renderer's depth
+buffer at the ball's pixel: an idealised range sensor, labelled so in every output.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from biped_cli.config import Config
+from biped_cli.sim.freeworld import FreeWorld
+from biped_cli.sim.scene import CameraPose, SceneRenderer, camera_matrices
+from biped_cli.vision import features, localization
+
+RANGING = "depth buffer (idealised range sensor)"
+
+
+@dataclass(frozen=True)
+class FreeLook:
+    """One look: when, whether the ball was expected in view and found, and where the robot
+    then believes it is (odometry frame) against the truth (world frame)."""
+
+    t_s: float
+    expected_in_view: bool
+    found: bool
+    ball_est_xy_m: tuple[float, float] | None
+    ball_true_xy_m: tuple[float, float] | None
+    frame: np.ndarray  # RGB, for the film
+
+    def record(self) -> dict:
+        """The look as run.json has it."""
+        est = None if self.ball_est_xy_m is None else [round(v, 4) for v in self.ball_est_xy_m]
+        return {"t_s": round(self.t_s, 3), "expected_in_view": self.expected_in_view,
+                "found": self.found, "ball_est_xy_m": est}
+
+
+class FreeEyes:
+    """Renders, detects and localizes on request, for one free walk."""
+
+    def __init__(self, config: Config, world: FreeWorld, reference_bgr: np.ndarray) -> None:
+        w, h = config.walk.look_size_px
+        self.near_cfg = dataclasses.replace(config.vision, image_width=w, image_height=h)
+        self.far_cfg = config.vision  # full resolution for a far ball
+        self.far_beyond_m = config.walk.look_full_size_beyond_m
+        self.world = world
+        self.renderer = SceneRenderer(self.far_cfg).__enter__()
+        self.reference = {id(c): features.prepare_reference(reference_bgr, c)
+                          for c in (self.near_cfg, self.far_cfg)}
+        eye, fwd, up = world.camera_pose()
+        pos, rot, _, _ = world.base_state()
+        # the camera in the torso frame (fixed on the torso)
+        self.eye_t = rot.T @ (np.asarray(eye) - pos)
+        self.fwd_t, self.up_t = rot.T @ np.asarray(fwd), rot.T @ np.asarray(up)
+        self.looks: list[FreeLook] = []
+
+    def close(self) -> None:
+        """Release the renderer's client."""
+        self.renderer.__exit__(None, None, None)
+
+    def estimated_camera(self, torso_pos: np.ndarray, torso_rot: np.ndarray) -> CameraPose:
+        """The camera where the robot believes its torso is."""
+        eye = torso_pos + torso_rot @ self.eye_t
+        return CameraPose(tuple(eye.tolist()), tuple((torso_rot @ self.fwd_t).tolist()),
+                          tuple((torso_rot @ self.up_t).tolist()), "estimated")
+
+    def look(self, t_s: float, torso_pos: np.ndarray, torso_rot: np.ndarray,
+             guess_xy: np.ndarray | None) -> FreeLook:
+        """Render the live view, find the ball, localize it with the estimated camera (full
+        size when the ball is thought far, or not yet seen)."""
+        far = guess_xy is None or float(np.hypot(*(np.asarray(guess_xy) - torso_pos[:2]))) > (
+            self.far_beyond_m)
+        cfg = self.far_cfg if far else self.near_cfg
+        eye, fwd, up = self.world.camera_pose()
+        ball = self.world.ball_position()
+        truth = None if ball is None else (float(ball[0]), float(ball[1]))
+        shot = self.renderer.render(truth, eye=tuple(eye), target=tuple(np.add(eye, fwd)),
+                                    up=tuple(up), width=cfg.image_width,
+                                    height=cfg.image_height)
+        view, proj = camera_matrices(cfg, self.estimated_camera(torso_pos, torso_rot))
+        expected = False
+        if guess_xy is not None:
+            px = localization.project((float(guess_xy[0]), float(guess_xy[1]),
+                                       cfg.ball_radius_m), view, proj, cfg.image_width,
+                                      cfg.image_height)
+            margin = 0.1 * cfg.image_height
+            expected = px is not None and bool(
+                margin <= px[0] <= cfg.image_width - margin
+                and margin <= px[1] <= cfg.image_height - margin)
+        det = features.detect(self.reference[id(cfg)], shot.bgr, cfg)
+        est = None
+        if det is not None:
+            xyz = localization.localize_ball(det.centre_px, det.radius_px, view, proj,
+                                             cfg.image_width, cfg.image_height,
+                                             cfg.ball_radius_m, shot.depth)
+            est = None if xyz is None else (float(xyz[0]), float(xyz[1]))
+        out = FreeLook(t_s, expected, est is not None, est, truth, shot.rgb)
+        self.looks.append(out)
+        return out
