@@ -101,9 +101,9 @@ class FreeWalker:
         """Walk the walking frame (the feet's midpoint and heading) to ``pose``; takes effect
         at the next touchdown (immediately while standing or settled)."""
         self.target = tuple(float(v) for v in pose)
-        if self.stage == "settle":
-            self.stage, self.settle_t = "walk", 0.0
-            self._replan(first=False)
+        if self.stage == "settle":  # from standing: the CoM shifts over slowly, as at first
+            self.stage, self.settle_t, self.first = "walk", 0.0, True
+            self._replan(first=True)
 
     @property
     def done(self) -> bool:

@@ -1,0 +1,151 @@
+"""The free walk (biped12, no guide), measured: positions, pushes, speed.
+
+    python benchmarks/free_walk.py positions [--grid tune|report] [--seed S]
+    python benchmarks/free_walk.py pushes [--impulse 5] [--walks 20]
+    python benchmarks/free_walk.py push-limit [--impulses 5 7.5 10 12.5 15]
+    python benchmarks/free_walk.py speed
+
+Every walk is the whole mission with vision (``locomotion.freemission.free_walk``: the
+first look, the search turn when the ball is not in view, a look at every touchdown), the
+robot's own noisy sensors, and no file output. The ``tune`` grid is the one the settings were
+tuned on; ``report`` is a different grid of positions (the README's figures). Two walks run
+at once (joblib), so wall times are under load 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import os
+import statistics
+import time
+
+import numpy as np
+from joblib import Parallel, delayed
+
+from biped_cli.config import resolve
+from biped_cli.experiments.detection import load_reference
+from biped_cli.locomotion.freemission import free_walk
+
+
+def grid(kind: str) -> list[tuple[float, float]]:
+    """20 balls in view 0.7-4 m at bearings -45..45 deg, and 5 out of view at the start."""
+    rng = np.random.default_rng({"tune": 11, "report": 22}[kind])
+    dist = np.concatenate([rng.uniform(0.7, 1.0, 4), rng.uniform(1.0, 4.0, 16)])
+    bearing = rng.uniform(-45.0, 45.0, 20)
+    pts = [(d * math.cos(math.radians(b)), d * math.sin(math.radians(b)))
+           for d, b in zip(dist, bearing)]
+    for d, b in zip(rng.uniform(1.0, 2.5, 5), (80.0, -95.0, 135.0, -150.0, 180.0)):
+        b += float(rng.uniform(-10.0, 10.0))
+        pts.append((d * math.cos(math.radians(b)), d * math.sin(math.radians(b))))
+    return [(round(x, 3), round(y, 3)) for x, y in pts]
+
+
+def one(xy, seed: int, push: float | None) -> dict:
+    """One whole free walk; its figures."""
+    config = resolve(None, {"run": {"seed": seed}, "walk": {"robot": "biped12"}})
+    config = dataclasses.replace(config, walk=dataclasses.replace(config.walk, gif_fps=0.0))
+    t0 = time.perf_counter()
+    r = free_walk(config, xy, load_reference(config.vision), push)
+    return {"xy": xy, "seed": seed, "outcome": r.outcome.value, "gap": r.stop_gap_m,
+            "heading": r.heading_error_deg, "moved": r.ball_moved_m, "steps": len(r.strides),
+            "sim_s": r.sim_s, "wall_s": time.perf_counter() - t0, "push": r.push,
+            "turned": r.turned_deg, "reason": r.reason,
+            "speed": r.distance_walked_m / max(r.sim_s, 1e-9)}
+
+
+def run_all(jobs, n_jobs: int) -> list[dict]:
+    return Parallel(n_jobs=n_jobs)(delayed(one)(*j) for j in jobs)
+
+
+def positions(args) -> None:
+    out = run_all([(xy, args.seed, None) for xy in grid(args.grid)], args.jobs)
+    print(f"grid {args.grid}, seed {args.seed}, load {os.getloadavg()[0]:.1f}")
+    print("| ball x, y (m) | distance | bearing | outcome | gap (m) | heading err (deg) | "
+          "ball moved (m) | steps | turned (deg) | sim s | wall s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for r in out:
+        x, y = r["xy"]
+        print(f"| {x:.2f}, {y:.2f} | {math.hypot(x, y):.2f} | "
+              f"{math.degrees(math.atan2(y, x)):+.0f} | {r['outcome']} | {r['gap']:.3f} | "
+              f"{r['heading']:+.1f} | {r['moved']:.3f} | {r['steps']} | {r['turned']:.0f} | "
+              f"{r['sim_s']:.1f} | {r['wall_s']:.1f} |")
+    ok = [r for r in out if r["outcome"] == "reached"]
+    falls = sum(r["outcome"] == "fell" for r in out)
+    gaps = [r["gap"] for r in ok]
+    print(f"reached {len(ok)}/{len(out)}, falls {falls}, heading error <= 10 deg: "
+          f"{sum(abs(r['heading']) <= 10 for r in ok)}/{len(ok)}, ball untouched "
+          f"{sum(r['moved'] <= 0.01 for r in out)}/{len(out)}")
+    if gaps:
+        print(f"gap median {statistics.median(gaps):.3f} m, range {min(gaps):.3f}-"
+              f"{max(gaps):.3f}; |heading| median "
+              f"{statistics.median(abs(r['heading']) for r in ok):.1f} deg")
+
+
+def pushes(args) -> None:
+    out = run_all([((3.0, 0.0), 100 + k, args.impulse) for k in range(args.walks)], args.jobs)
+    ok = sum(r["outcome"] == "reached" for r in out)
+    falls = sum(r["outcome"] == "fell" for r in out)
+    print(f"{args.walks} walks to (3, 0) with a {args.impulse} N s push (time and direction "
+          f"from the seed): reached {ok}, fell {falls}; load {os.getloadavg()[0]:.1f}")
+    for r in out:
+        if r["outcome"] != "reached":
+            print(f"  seed {r['seed']}: {r['outcome']} ({r['reason']}), push {r['push']}")
+
+
+def push_limit(args) -> None:
+    print("| impulse (N s) | forward | back | left | right |")
+    print("|---|---|---|---|---|")
+    for imp in args.impulses:
+        row = []
+        for deg in (0.0, 180.0, 90.0, -90.0):
+            jobs = [((3.0, 0.0), 300 + k, imp, deg) for k in range(10)]
+            res = Parallel(n_jobs=args.jobs)(delayed(_directed)(*j) for j in jobs)
+            row.append(f"{sum(r == 'reached' for r in res)}/10")
+        print(f"| {imp} | " + " | ".join(row) + " |")
+
+
+def _directed(xy, seed, impulse, deg) -> str:
+    """A walk pushed in a given direction at a time drawn from the seed."""
+    import biped_cli.locomotion.freemission as fm
+
+    draw = fm.draw_push
+
+    def fixed(seed_, imp, t0):
+        p = draw(seed_, imp, t0)
+        p["direction_deg"] = deg
+        return p
+
+    fm.draw_push = fixed
+    try:
+        return one(xy, seed, impulse)["outcome"]
+    finally:
+        fm.draw_push = draw
+
+
+def speed(args) -> None:
+    t0 = time.perf_counter()
+    r = one((3.0 + 0.435, 0.0), 0, None)
+    print(f"straight walk to a ball 3.435 m ahead (3 m of walking): {r['outcome']}, "
+          f"{r['steps']} steps, mean speed {r['speed']:.3f} m/s over {r['sim_s']:.1f} s "
+          f"simulated (stand and settle included), {time.perf_counter() - t0:.2f} s wall "
+          f"with a look at every touchdown, load {os.getloadavg()[0]:.1f}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("what", choices=("positions", "pushes", "push-limit", "speed"))
+    ap.add_argument("--grid", choices=("tune", "report"), default="report")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--impulse", type=float, default=5.0)
+    ap.add_argument("--impulses", type=float, nargs="+", default=[5.0, 7.5, 10.0])
+    ap.add_argument("--walks", type=int, default=20)
+    ap.add_argument("--jobs", type=int, default=2)
+    args = ap.parse_args()
+    {"positions": positions, "pushes": pushes, "push-limit": push_limit, "speed": speed}[
+        args.what](args)
+
+
+if __name__ == "__main__":
+    main()
