@@ -19,6 +19,12 @@ class StoreError(BipedError):
     exit_code = 3
 
 
+class StoreBusyError(StoreError):
+    """The lookup store is locked by another process for longer than we wait: retry."""
+
+    exit_code = 6
+
+
 class OutputError(BipedError):
     """An output location cannot be written."""
 

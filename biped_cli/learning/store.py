@@ -20,29 +20,12 @@ from pathlib import Path
 
 import numpy as np
 
+from biped_cli.atomic import clean_leftovers
 from biped_cli.errors import StoreError
+from biped_cli.learning import storefile
 from biped_cli.learning.lookup import LookupTable
 
-SCHEMA_VERSION = 2  # 2: the seed is part of a table's key
-_APP_ID = 0x42495044  # "BIPD": marks the file as a biped store
-
-_SCHEMA = """
-CREATE TABLE lookup_tables (
-    id INTEGER PRIMARY KEY,
-    scenario TEXT NOT NULL, joint TEXT NOT NULL, leg TEXT NOT NULL,
-    fingerprint TEXT NOT NULL, strides INTEGER NOT NULL,
-    n_states INTEGER NOT NULL, n_actions INTEGER NOT NULL,
-    seed INTEGER NOT NULL, run_dir TEXT NOT NULL, created TEXT NOT NULL,
-    UNIQUE (scenario, joint, leg, fingerprint, strides, seed)
-);
-CREATE INDEX lookup_key ON lookup_tables (scenario, joint, leg, fingerprint, created);
-CREATE TABLE lookup_states (
-    table_id INTEGER NOT NULL REFERENCES lookup_tables(id) ON DELETE CASCADE,
-    state INTEGER NOT NULL, angle_deg REAL NOT NULL, q_json TEXT NOT NULL,
-    optimal_action INTEGER NOT NULL, next_state INTEGER NOT NULL,
-    PRIMARY KEY (table_id, state)
-) WITHOUT ROWID;
-"""
+SCHEMA_VERSION, _APP_ID, _SCHEMA = storefile.SCHEMA_VERSION, storefile.APP_ID, storefile.SCHEMA
 
 
 @dataclass(frozen=True)
@@ -61,50 +44,53 @@ class LookupStore:
     def __init__(self, path: Path) -> None:
         self.path = Path(path)
 
+    def _exists(self) -> bool:
+        try:
+            return self.path.exists()
+        except OSError as exc:  # a path longer than the system allows, a loop of links
+            raise StoreError(f"cannot open lookup store {self.path}: {exc.strerror}; "
+                             "pass another --store") from None
+
     def _connect(self, create: bool) -> sqlite3.Connection:
-        if not self.path.exists():
+        exists = self._exists()
+        if exists and not self.path.is_file():  # a folder, a device (/dev/zero), a FIFO
+            raise StoreError(
+                f"lookup store {self.path} is not a regular file; pass another --store"
+            )
+        if create:  # a writer: what killed writers of this store left goes first
+            clean_leftovers(self.path)
+        if not exists:
             if not create:
                 raise StoreError(f"lookup store {self.path} does not exist")
             try:
                 self.path.parent.mkdir(parents=True, exist_ok=True)
+                storefile.create(self.path)
             except OSError as exc:
                 raise StoreError(
                     f"cannot create lookup store {self.path}: {exc.strerror}"
                 ) from None
-            fresh = True
-        elif not self.path.is_file():  # a folder, a device (/dev/zero), a FIFO
-            raise StoreError(
-                f"lookup store {self.path} is not a regular file; pass another --store"
-            )
-        else:
-            fresh = False
+            except sqlite3.Error as exc:
+                raise storefile.refusal(self.path, exc, "create") from None
         try:
-            con = sqlite3.connect(self.path, timeout=30)
+            con = sqlite3.connect(self.path, timeout=storefile.BUSY_TIMEOUT_S)
             con.execute("PRAGMA foreign_keys = ON")
+            storefile.rebirth_if_half_born(con)
             app_id = con.execute("PRAGMA application_id").fetchone()[0]
             version = con.execute("PRAGMA user_version").fetchone()[0]
-        except sqlite3.DatabaseError:
-            raise StoreError(
-                f"{self.path} is not a biped lookup store (not an SQLite database); "
-                "move it away or pass another --store"
-            ) from None
-        if fresh or (app_id == 0 and version == 0 and not _has_tables(con)):
-            try:
-                with con:
-                    con.executescript(_SCHEMA)
-                    con.execute(f"PRAGMA application_id = {_APP_ID}")
-                    con.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
-            except sqlite3.Error as exc:
-                con.close()
-                raise StoreError(f"cannot create lookup store {self.path}: {exc}") from None
-        elif app_id != _APP_ID:
+        except sqlite3.Error as exc:
+            raise storefile.refusal(self.path, exc) from None
+        if app_id != _APP_ID:
             con.close()
             raise StoreError(
                 f"{self.path} is an SQLite database but not a biped lookup store; "
                 "move it away or pass another --store"
             )
-        elif version == 1:
-            _upgrade_from_1(con)
+        if version == 1:
+            try:
+                _upgrade_from_1(con)
+            except sqlite3.Error as exc:
+                con.close()
+                raise storefile.refusal(self.path, exc, "upgrade") from None
         elif version != SCHEMA_VERSION:
             con.close()
             raise StoreError(
@@ -116,7 +102,7 @@ class LookupStore:
     def check(self) -> None:
         """Refuse, before a run starts, a store file that is not ours or of a newer schema
         (a missing store is fine: the first save creates it)."""
-        if self.path.exists():
+        if self._exists():
             self._connect(create=False).close()
 
     def save(self, key: Key, strides: int, table: LookupTable, seed: int, run_dir: str) -> None:
@@ -161,13 +147,13 @@ class LookupStore:
                     ],
                 )
         except sqlite3.Error as exc:
-            raise StoreError(f"cannot write lookup store {self.path}: {exc}") from None
+            raise storefile.refusal(self.path, exc, "write") from None
 
     def find(self, key: Key, strides: int | None = None,
              seed: int | None = None) -> tuple[dict, LookupTable] | None:
         """The table for ``key``: learned with ``strides`` (else any), with ``seed`` when there
         is one (else the newest); None when there is none. ``meta["seed"]`` says which."""
-        if not self.path.exists():
+        if not self._exists():
             return None
         try:
             with closing(self._connect(create=False)) as con:
@@ -190,10 +176,10 @@ class LookupStore:
                     "FROM lookup_states WHERE table_id=? ORDER BY state",
                     (tid,),
                 ).fetchall()
-        except sqlite3.DatabaseError as exc:
-            raise StoreError(
-                f"lookup store {self.path} is corrupt ({exc}); relearn into a new store"
-            ) from None
+        except sqlite3.Error as exc:
+            corrupt = StoreError(f"lookup store {self.path} is corrupt ({exc}); relearn into "
+                                 "a new store")
+            raise storefile.refusal(self.path, exc, "read", corrupt) from None
         table = _checked_table(states, n_states, n_actions, self.path)
         meta = {"strides": n_strides, "seed": found_seed, "run_dir": run_dir, "created": created,
                 "seed_matches": seed is None or found_seed == seed}
@@ -201,19 +187,18 @@ class LookupStore:
 
     def keys(self) -> list[dict]:
         """Every stored table's key and metadata (for listing)."""
-        if not self.path.exists():
+        if not self._exists():
             return []
-        with closing(self._connect(create=False)) as con:
-            cur = con.execute(
-                "SELECT scenario, joint, leg, fingerprint, strides, seed, run_dir, "
-                "created FROM lookup_tables ORDER BY created"
-            )
-            names = [d[0] for d in cur.description]
-            return [dict(zip(names, row)) for row in cur.fetchall()]
-
-
-def _has_tables(con: sqlite3.Connection) -> bool:
-    return con.execute("SELECT count(*) FROM sqlite_master").fetchone()[0] > 0
+        try:
+            with closing(self._connect(create=False)) as con:
+                cur = con.execute(
+                    "SELECT scenario, joint, leg, fingerprint, strides, seed, run_dir, "
+                    "created FROM lookup_tables ORDER BY created"
+                )
+                names = [d[0] for d in cur.description]
+                return [dict(zip(names, row)) for row in cur.fetchall()]
+        except sqlite3.Error as exc:
+            raise storefile.refusal(self.path, exc, "read") from None
 
 
 def _checked_table(states: list, n_states: int, n_actions: int, path: Path) -> LookupTable:
