@@ -2,10 +2,11 @@
 
 Temporary siblings are hidden and carry the writer's process id (``.NAME.PID.*.tmp``, and
 ``.NAME.old-PID`` for a folder being replaced), so leftovers of a killed writer can be told
-from a live one's: the next write of the same target removes them, and puts back an earlier
-complete folder that a kill left parked under its ``.old`` name. The final swap of a folder
-holds a lock on its parent folder, so identical runs finishing together both succeed, one
-after the other.
+from a live one's: every folder written into (a results folder, a new run or sighting folder's
+parent, a store's folder) is first cleared of dead writers' leftovers, and an earlier complete
+folder that a kill left parked under its ``.old`` name is put back. The final swap of a
+folder holds a lock on its parent folder, so identical runs finishing together both succeed,
+one after the other.
 """
 
 from __future__ import annotations
@@ -40,27 +41,48 @@ def _alive(pid: int) -> bool:
     return True
 
 
+_TMP = re.compile(r"\.(?P<name>.+)\.(?P<pid>\d+)\.[^.]*\.tmp")
+_OLD = re.compile(r"\.(?P<name>.+)\.old-(?P<pid>\d+)")
+
+
+def _leftover(path: Path, only: str | None) -> tuple[re.Match | None, bool]:
+    """(the match of a hidden temporary or parked folder of a dead writer, is it parked)."""
+    m_tmp, m_old = _TMP.fullmatch(path.name), _OLD.fullmatch(path.name)
+    m = m_tmp or m_old
+    if m is None or (only is not None and m["name"] != only) or _alive(int(m["pid"])):
+        return None, False
+    return m, m_old is not None
+
+
+def clean_folder(folder: Path, only: str | None = None) -> None:
+    """Remove what killed writers left in ``folder`` (of the target ``only``, else of any):
+    their hidden temporaries; a complete folder parked under ``.NAME.old-PID`` whose target
+    is missing is put back."""
+    folder = Path(folder)
+    try:
+        entries = list(folder.iterdir())
+    except OSError:
+        return
+    for path in entries:
+        m, parked = _leftover(path, only)
+        if m is None:
+            continue
+        target = folder / m["name"]
+        try:
+            if parked and not target.exists():
+                os.replace(path, target)  # the complete earlier run, parked when the kill came
+            elif path.is_dir() and not path.is_symlink():
+                shutil.rmtree(path, ignore_errors=True)
+            else:
+                path.unlink(missing_ok=True)
+        except OSError:  # another cleaner was first, or the folder is read-only: harmless
+            continue
+
+
 def clean_leftovers(target: Path) -> None:
     """Remove what killed writers of ``target`` left; restore a parked complete folder."""
     target = Path(target)
-    try:
-        siblings = list(target.parent.iterdir())
-    except OSError:
-        return
-    name = re.escape(target.name)
-    tmp_re = re.compile(rf"\.{name}\.(\d+)\..*\.tmp")
-    old_re = re.compile(rf"\.{name}\.old-(\d+)")
-    for path in siblings:
-        m_tmp, m_old = tmp_re.fullmatch(path.name), old_re.fullmatch(path.name)
-        m = m_tmp or m_old
-        if m is None or _alive(int(m.group(1))):
-            continue
-        if m_old and not target.exists():
-            os.replace(path, target)  # the complete earlier run, parked when the kill came
-        elif path.is_dir() and not path.is_symlink():
-            shutil.rmtree(path, ignore_errors=True)
-        else:
-            path.unlink(missing_ok=True)
+    clean_folder(target.parent, only=target.name)
 
 
 def _raise_output_error(exc: BaseException, target: Path) -> None:
@@ -117,7 +139,7 @@ def atomic_dir(target: Path) -> Iterator[Path]:
     ``target`` is left as it was.
     """
     target = Path(target)
-    clean_leftovers(target)
+    clean_folder(target.parent)  # every dead writer's leftovers where this one writes
     try:
         tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp",
                                     dir=target.parent))

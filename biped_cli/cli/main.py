@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import signal
 import sys
+import threading
 
 import typer
 
@@ -20,8 +22,32 @@ def disk_fault(exc: OSError) -> str:
     return f"cannot write or read {path}: {why}; {hint}; nothing half-written was kept"
 
 
+class Terminated(BaseException):
+    """SIGTERM, raised where the program is, so every temporary is removed on the way out."""
+
+
+def _terminate(signum, frame):
+    raise Terminated
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point: every known failure is one line on stderr and a non-zero exit code."""
+    """Entry point: every known failure is one line on stderr and a non-zero exit code.
+
+    SIGTERM is handled like Ctrl-C (exit 143): the atomic writers remove their temporaries.
+    """
+    in_main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if in_main else None
+    try:
+        code = _run(argv)
+    finally:
+        if in_main:
+            signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
+    if argv is None:
+        sys.exit(code)
+    return code
+
+
+def _run(argv: list[str] | None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
     # Objects collected after a handled failure (openpyxl's write-only sheets once their file
     # is closed) report "Exception ignored ..." at exit; the one-line message already says it.
@@ -40,6 +66,9 @@ def main(argv: list[str] | None = None) -> int:
         code = 2
     except (typer.Abort, KeyboardInterrupt):
         code = 130
+    except Terminated:
+        print("biped: terminated; no partial outputs were kept", file=sys.stderr)
+        code = 143
     except BipedError as exc:
         print(f"biped: error: {exc}", file=sys.stderr)
         code = exc.exit_code
@@ -53,6 +82,4 @@ def main(argv: list[str] | None = None) -> int:
         code = OutputError.exit_code
     if code == 130:  # typer turns Ctrl-C into an exit code of 130
         print("biped: interrupted; no partial outputs were kept", file=sys.stderr)
-    if argv is None:
-        sys.exit(code or 0)
     return int(code or 0)

@@ -3,8 +3,8 @@
 Outputs in ``out_dir``: the thesis figures (``fig9_8..fig9_11_*.png``), the scene that was
 searched (``scene.png``), ``detection.json`` and ``Detection.xlsx`` (one row). A scene larger
 than ``FIGURE_MAX_PX`` is drawn scaled down (``figure_scale`` in the JSON); the numbers are in
-the scene's own pixels. Every file is
-written to a temporary name and renamed.
+the scene's own pixels. The folder is built under a temporary name and renamed into place
+whole (``atomic.atomic_dir``), like a run folder.
 
 Localization (thesis 4.6, 5.3): the ball's centre pixel becomes a world point — from the depth
 buffer when the scene was rendered, else by intersecting its viewing ray with the horizontal
@@ -24,7 +24,7 @@ import numpy as np
 from openpyxl import Workbook
 
 from biped_cli.assets import asset_path
-from biped_cli.atomic import atomic_path, write_text
+from biped_cli.atomic import atomic_dir, atomic_path
 from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError, NotFoundError, OutputError
 from biped_cli.experiments import detection_accuracy as vision_accuracy
@@ -156,11 +156,7 @@ def _write_xlsx(path: Path, summary: dict) -> None:
                    "; ".join(fmt(p) for p in d["polygon_px"]), fmt(d["centre_px"]),
                    None if world is None else fmt(world[:2]), loc.get("distance_m"),
                    d["time_ms"]])
-    try:
-        with atomic_path(path) as tmp:
-            wb.save(tmp)
-    except OSError as exc:
-        raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
+    wb.save(path)  # inside the sighting's temporary folder
 
 
 def _scene(cfg: VisionConfig, camera, ball_xy, rotation_deg: float, scene_path):
@@ -263,17 +259,19 @@ def _for_display(scene_img, det, scene_points):
 
 def _write_outputs(out_dir, reference, reference_img, scene_img, det, scene_points,
                    summary) -> None:
+    """Every file of the sighting into a temporary folder that replaces ``out_dir`` whole."""
     scene_img, det, scene_points, g = _for_display(scene_img, det, scene_points)
     summary["figure_scale"] = g  # figure px per scene px
     ok, buf = cv2.imencode(".png", scene_img)
     try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        with atomic_path(out_dir / "scene.png") as tmp:
-            tmp.write_bytes(buf.tobytes())
-        drawing.draw_all(reference_img, scene_img, det, reference.keypoints, scene_points,
-                         out_dir, f"reference points ({len(reference.scales)} scales)",
-                         summary["scene_keypoints_are"])
-        write_text(out_dir / "detection.json", json.dumps(summary, indent=2) + "\n")
+        out_dir.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OutputError(f"cannot write into {out_dir}: {exc.strerror or exc}") from None
-    _write_xlsx(out_dir / "Detection.xlsx", summary)
+    with atomic_dir(out_dir) as tmp:
+        (tmp / "scene.png").write_bytes(buf.tobytes())
+        drawing.draw_all(reference_img, scene_img, det, reference.keypoints, scene_points,
+                         tmp, f"reference points ({len(reference.scales)} scales)",
+                         summary["scene_keypoints_are"])
+        (tmp / "detection.json").write_text(json.dumps(summary, indent=2) + "\n",
+                                            encoding="utf-8")
+        _write_xlsx(tmp / "Detection.xlsx", summary)

@@ -11,7 +11,7 @@ from datetime import datetime, timezone
 from importlib import metadata
 from pathlib import Path
 
-from biped_cli.atomic import write_text
+from biped_cli.atomic import clean_folder, write_text
 from biped_cli.config import Config, dump_yaml
 from biped_cli.errors import OutputError
 from biped_cli.learning.records import DamagedRunError, read_capped
@@ -43,7 +43,8 @@ def run_name(config: Config, joint: str, phase: str, strides: int) -> str:
 
 
 def ensure_writable(results: Path) -> Path:
-    """Create ``results`` if needed; a one-line OutputError if it cannot be written."""
+    """Create ``results`` if needed, clear dead writers' leftovers in it; a one-line
+    OutputError if it cannot be written."""
     results = Path(results)
     try:
         results.mkdir(parents=True, exist_ok=True)
@@ -55,6 +56,7 @@ def ensure_writable(results: Path) -> Path:
         raise OutputError(
             f"cannot write results directory {results}: {reason}; pass --results DIR"
         ) from None
+    clean_folder(results)  # what killed runs left here goes before anything new is written
     return results
 
 
