@@ -9,6 +9,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from biped_cli.config.limits import MAX_IMAGE_PX
+from biped_cli.config.ranges import check_ranges, ranged
+
 # Every detector is one entry here: its OpenCV factory (under cv2), the keyword that limits
 # its points (None: no limit, the strongest are kept afterwards), its settings, its descriptor
 # norm and the typical size of its descriptor distances (for the threshold matching mode).
@@ -99,8 +102,10 @@ class VisionConfig:
     ball_radius_m: float = _f(0.11, "soccer-ball radius (size 5 ball)", "FIFA size 5; digest §7")
     ball_default_xy: tuple[float, ...] = _f((1.5, 0.0), "default ball position, world x y (m)",
                                             "thesis 10.2: one ball straight ahead")
-    image_width: int = _f(640, "camera image width (px)", "our choice")
-    image_height: int = _f(480, "camera image height (px)", "our choice")
+    image_width: int = ranged(640, "camera image width (px)", "our choice", lo=16,
+                              hi=MAX_IMAGE_PX)
+    image_height: int = ranged(480, "camera image height (px)", "our choice", lo=16,
+                               hi=MAX_IMAGE_PX)
     fov_deg: float = _f(60.0, "camera vertical field of view (deg)", "our choice")
     camera_height_m: float = _f(0.95, "default camera height when the URDF has no camera_link",
                                 "torso front, digest §2 segment heights")
@@ -116,14 +121,14 @@ class VisionConfig:
 
     def validate(self) -> list[str]:
         """Human-readable problems with these settings (empty when fine)."""
-        problems = []
+        problems = check_ranges("vision", self)
         choices = {"detector": DETECTORS, "match_mode": MATCH_MODES, "transform": TRANSFORMS}
         for name, allowed in choices.items():
             if getattr(self, name) not in allowed:
                 problems.append(f"vision.{name} is {getattr(self, name)!r}; use one of "
                                 f"{', '.join(allowed)}")
         positive = ("n_reference_points", "n_scene_points", "reprojection_px", "max_iterations",
-                    "ball_radius_m", "image_width", "image_height", "region_target_px",
+                    "ball_radius_m", "region_target_px",
                     "region_min_px", "near_m", "scenario_grid_m",
                     "reference_px", "knn_candidates", "distance_threshold", "outline_search",
                     "frame_points", "region_max_radius_px")

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from biped_cli.config import Config, validate
+from biped_cli.config.limits import check_sweep_size
 from biped_cli.errors import BipedError
 from biped_cli.experiments.forgetting import StudyDesign, study_config
 from biped_cli.experiments.runfolder import read_run, run_name
@@ -28,6 +29,7 @@ log = logging.getLogger(__name__)
 
 STRIDES = (25, 50, 75, 100, 150, 200)
 WORKBOOK_CHOICES = ("all", "first", "none")
+WALK_POSITIONS = 20  # the walk study's ball positions (experiments.walkstudy.GAPS_M)
 STUDIES = ("all", "thesis", "forgetting", "walk")  # all: thesis + forgetting (walks are slow)
 
 
@@ -133,6 +135,19 @@ def forgetting_tasks(config: Config, opts: SweepOptions, design: StudyDesign) ->
     return tasks
 
 
+def _check_size(config: Config, opts: SweepOptions, design: StudyDesign) -> None:
+    """Refuse, before planning anything, a sweep of more tasks than the limit."""
+    n = 0
+    if opts.study in ("all", "thesis"):
+        n += opts.seeds * len(opts.joints or config.joints)
+    if opts.study in ("all", "forgetting"):
+        n += opts.forgetting_seeds * len(design.variants) * len(design.scenarios)
+    if opts.study == "walk":
+        n += opts.seeds * min(opts.walk_positions or WALK_POSITIONS, WALK_POSITIONS)
+    check_sweep_size(n, f"--study {opts.study} with --seeds {opts.seeds}" + (
+        f" and --forgetting-seeds {opts.forgetting_seeds}" if opts.study == "all" else ""))
+
+
 def plan(config: Config, opts: SweepOptions, design: StudyDesign | None = None) -> list[Task]:
     """All tasks of a sweep; a run both studies share (same folder) is planned once."""
     if opts.study not in STUDIES:
@@ -141,6 +156,7 @@ def plan(config: Config, opts: SweepOptions, design: StudyDesign | None = None) 
         raise SweepError(
             f"--workbooks must be one of {', '.join(WORKBOOK_CHOICES)}, got {opts.workbooks!r}"
         )
+    _check_size(config, opts, design or StudyDesign())
     tasks: list[Task] = []
     if opts.study in ("all", "thesis"):
         tasks += thesis_tasks(config, opts)

@@ -24,6 +24,7 @@ from pathlib import Path
 
 from biped_cli.atomic import atomic_dir
 from biped_cli.config import Config, dump_yaml
+from biped_cli.config.limits import MAX_BALL_M, check_walk_size
 from biped_cli.errors import (
     BallLostError,
     ConfigError,
@@ -63,10 +64,17 @@ class WalkOutcome:
 
 
 def check_ball(config: Config, xy) -> tuple[float, float]:
-    """The ball position as floats; ConfigError for non-numbers or a ball inside the robot."""
+    """The ball position as floats, checked with the walk's size before any work starts:
+    ConfigError for non-numbers, a ball inside the robot or tables too big to learn,
+    UnreachableError for a ball farther than any walk (its folder is never made)."""
     x, y = (float(v) for v in xy)
     if not (math.isfinite(x) and math.isfinite(y)):
         raise ConfigError(f"--ball must be two finite numbers (m), got {x} {y}")
+    if math.hypot(x, y) > MAX_BALL_M:
+        raise UnreachableError(f"the ball is {math.hypot(x, y):.3g} m away, beyond any walk "
+                               f"(at most {MAX_BALL_M:g} m; walk.max_range_m = "
+                               f"{config.walk.max_range_m} m)")
+    check_walk_size(config)
     inside = config.vision.ball_radius_m + 0.15  # the sole reaches 0.15 m ahead of the ankle
     if abs(x) < inside and abs(y) < inside:
         raise ConfigError(f"ball at x={x:.2f} y={y:.2f} m overlaps the robot; put it ahead, "
@@ -74,11 +82,16 @@ def check_ball(config: Config, xy) -> tuple[float, float]:
     return x, y
 
 
+def _side(x: float) -> str:
+    """Where a ball at ``x`` <= 0 m is: level with the robot's ankles is beside it."""
+    return "beside" if x == 0 else "behind"
+
+
 def _unreachable(config: Config, xy) -> str | None:
     """Why the robot cannot set out for a ball seen at ``xy`` (world m), or None."""
     w, (x, y) = config.walk, xy
     if x <= 0:
-        return f"the ball is behind the robot (x={x:.2f} m)"
+        return f"the ball is {_side(x)} the robot (x={x:.2f} m)"
     if x > w.max_range_m:
         return f"the ball is {x:.2f} m ahead, beyond walk.max_range_m = {w.max_range_m} m"
     if x < w.min_range_m:
@@ -111,7 +124,8 @@ def see(config: Config, req: WalkRequest, timings: dict) -> tuple[Config, dict]:
     """Step 1: the sighting (config keyed by its scenario) or the outcome that ends here."""
     t0 = time.perf_counter()
     if not ball_in_view(config.vision, req.ball_xy):
-        why = "behind the robot" if req.ball_xy[0] <= 0 else "outside the camera's view"
+        x = req.ball_xy[0]
+        why = f"{_side(x)} the robot" if x <= 0 else "outside the camera's view"
         return config, {"outcome": "unreachable", "reason": f"the ball is {why}"}
     try:
         seen = sight(config, req.results, req.ball_xy)

@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from biped_cli.config import Config, validate
+from biped_cli.config.limits import check_walk_size
 from biped_cli.experiments.runfolder import read_run
 from biped_cli.experiments.scenario import detection_folder
 from biped_cli.experiments.walk import WalkRequest, folder_name, run_walk
@@ -76,7 +77,9 @@ class WalkSpec:
 
 def _with(config: Config, trajectory: str) -> Config:
     walk = dataclasses.replace(config.walk, trajectory=trajectory)
-    return validate(dataclasses.replace(config, walk=walk))
+    config = validate(dataclasses.replace(config, walk=walk))
+    check_walk_size(config)  # before the sweep starts, as `biped walk` does before it walks
+    return config
 
 
 def walk_tasks(seeded: list[tuple[Config, Path]], n_positions: int | None = None,
