@@ -117,11 +117,13 @@ def _walks_only(results: Path, out: Path | None) -> ReportOutcome:
     ensure_writable(out.parent)
     with atomic_dir(out) as tmp:  # a report lands whole or not at all
         damaged: list = []
+        walks = walk_blocks(results, tmp, damaged)
         blocks = [
             Heading("biped: the walks of chapter 8", 1),
             Para(f"{results} holds walks and no chapter-9 runs, so this report is the walk "
-                 "section only (`biped reproduce --study thesis` adds chapter 9)."),
-            *walk_blocks(results, tmp, damaged),
+                 "section only (`biped reproduce --study thesis` adds chapter 9)."
+                 + _damaged_note(damaged)),
+            *walks,
         ]
         write_text(tmp / REPORT_MD, to_markdown(blocks))
         write_text(tmp / REPORT_HTML, to_html(blocks, "biped: the walks of chapter 8", tmp))

@@ -81,8 +81,9 @@ def scan(results: Path) -> tuple[list[RunEntry], dict, list[tuple[Path, str]]]:
         dirs[:] = sorted(d for d in dirs if not d.startswith("."))
         if RUN_JSON not in files:
             continue
-        dirs[:] = []  # a run folder holds no runs
         folder = Path(root)
+        if folder != Path(results):  # a run folder holds no runs; a stray results/run.json
+            dirs[:] = []             # hides none
         try:
             info = load_run(folder)
             if info.get("status") != "complete" or "fingerprint" not in info:
@@ -271,7 +272,8 @@ def backend_of_runs(results: Path) -> str | None:
     for root, dirs, files in os.walk(results):
         dirs[:] = [d for d in dirs if not d.startswith(".")]
         if RUN_JSON in files:
-            dirs[:] = []
+            if Path(root) != Path(results):
+                dirs[:] = []
             info = read_run(Path(root))
             if info and info.get("status") == "complete" and info.get("backend"):
                 found.add(info["backend"])

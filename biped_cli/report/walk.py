@@ -8,7 +8,6 @@ beside the continuous thesis gait they quantise.
 
 from __future__ import annotations
 
-import math
 import os
 from pathlib import Path
 
@@ -18,39 +17,11 @@ from matplotlib.figure import Figure as MplFigure
 from biped_cli.experiments.runfolder import RUN_JSON, load_run
 from biped_cli.learning.records import DamagedRunError
 from biped_cli.outputs.plots import save_figure
+from biped_cli.report import walk_record
 from biped_cli.report.doc import Block, Figure, Heading, Para, Table
 from biped_cli.report.fmt import fmt
 
 WALK_FIG = "fig_ch8_walk_gaps.png"
-_NUMBERS = ("stop_gap_m", "distance_walked_m", "speed_mps", "tracking_rms_deg",
-            "reference_jerk_deg_s3")
-
-
-def _num(v: object) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
-
-
-def _walk_problem(info: dict) -> str | None:
-    """What is wrong with a walk's run.json for this section, None when it is usable."""
-    if not isinstance(info.get("outcome"), str) or not isinstance(info.get("trajectory"), str):
-        return "'outcome' or 'trajectory' missing or not a string"
-    band = info.get("stop_band_m", [0.05, 0.30])
-    if not (isinstance(band, list) and len(band) == 2 and all(map(_num, band))):
-        return "'stop_band_m' is not two numbers"
-    if not info.get("strides"):
-        return None  # never walked: only counted
-    if not isinstance(info["strides"], int) or not all(_num(info.get(k)) for k in _NUMBERS):
-        return "a walk figure is missing or not a number"
-    if info["outcome"] == "reached" and not math.isfinite(info["stop_gap_m"]):
-        return "'stop_gap_m' of a reached ball is not finite"
-    xy, looks = info.get("ball_xy_m"), info.get("looks", [])
-    if not (isinstance(xy, list) and len(xy) == 2 and all(map(_num, xy))):
-        return "'ball_xy_m' is not two numbers"
-    if not _num(info.get("falls", 0)) or not _num(info.get("ball_moved_m", 0.0)):
-        return "'falls' or 'ball_moved_m' is not a number"
-    if not isinstance(looks, list) or not all(isinstance(k, dict) and "found" in k for k in looks):
-        return "'looks' is not a list of looks"
-    return None
 
 
 def load_walks(results: Path, damaged: list | None = None) -> list[dict]:
@@ -60,17 +31,16 @@ def load_walks(results: Path, damaged: list | None = None) -> list[dict]:
     for root, dirs, files in os.walk(results):
         dirs[:] = sorted(d for d in dirs if not d.startswith("."))
         folder = Path(root)
-        if RUN_JSON not in files:
+        # a walk folder holds no runs; a stray run.json elsewhere hides nothing below it
+        if RUN_JSON not in files or not folder.name.startswith("walk-"):
             continue
-        dirs[:] = []  # a run folder holds no runs
-        if not folder.name.startswith("walk-"):
-            continue
+        dirs[:] = []
         try:
             info = load_run(folder)
         except DamagedRunError as exc:
             why = str(exc)
         else:
-            why = _walk_problem(info)
+            why = walk_record.problem(info)
             if why is None:
                 walks.append(info)
                 continue
