@@ -19,6 +19,10 @@ class StoreError(BipedError):
     exit_code = 3
 
 
+class DamagedTableError(StoreError):
+    """One stored table is out of range or the wrong shape (the store itself is sound)."""
+
+
 class StoreBusyError(StoreError):
     """The lookup store is locked by another process for longer than we wait: retry."""
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 import threading
@@ -35,6 +36,10 @@ def main(argv: list[str] | None = None) -> int:
 
     SIGTERM is handled like Ctrl-C (exit 143): the atomic writers remove their temporaries.
     """
+    if argv is None:  # a console that cannot show a character shows its escape instead
+        for stream in (sys.stdout, sys.stderr):
+            if hasattr(stream, "reconfigure"):
+                stream.reconfigure(errors="backslashreplace")
     in_main = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _terminate) if in_main else None
     try:
@@ -47,8 +52,26 @@ def main(argv: list[str] | None = None) -> int:
     return code
 
 
+def not_text(args: list[str]) -> str | None:
+    """The first argument that is not valid UTF-8 (bytes the OS passed through as surrogate
+    escapes, e.g. a path named b'bad\\xff'), as a one-line refusal; None when all are."""
+    for arg in args:
+        try:
+            arg.encode("utf-8")
+        except UnicodeEncodeError:
+            shown = os.fsencode(arg) if isinstance(arg, str) else arg
+            return (f"argument {shown!r} is not valid UTF-8 text, and biped records its "
+                    "arguments and paths in run.json and command.txt as UTF-8; rename the "
+                    "file or folder, or pass another")
+    return None
+
+
 def _run(argv: list[str] | None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
+    refusal = not_text(args)
+    if refusal is not None:  # before anything is created
+        print(f"biped: error: {refusal}", file=sys.stderr)
+        return 2
     # Objects collected after a handled failure (openpyxl's write-only sheets once their file
     # is closed) report "Exception ignored ..." at exit; the one-line message already says it.
     sys.unraisablehook = lambda unraisable: None

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from biped_cli.atomic import atomic_dir
+from biped_cli.experiments import ray_address
 from biped_cli.experiments.runfolder import RUN_JSON, ensure_writable
 from biped_cli.experiments.single import store_key
 from biped_cli.experiments.sweep import RunSpec, SweepError, Task, run_task, to_run
@@ -230,15 +231,16 @@ def _ray(local: bool):
     return ray
 
 
-def _connect(ray, address: str | None, jobs: int | None) -> bool:
-    """Join the cluster at ``address`` (None: RAY_ADDRESS, else a new local Ray); True if new."""
+def _connect(ray, address: str | None, jobs: int | None, where: str) -> bool:
+    """Join the cluster at ``address`` (None: a new local Ray; ``where`` names it in
+    messages); True if new."""
     if ray.is_initialized():
         return False
     local = {"num_cpus": jobs} if address is None and jobs else {}
     try:
         ray.init(address=address, include_dashboard=False, log_to_driver=False, **local)
     except (ConnectionError, ValueError, RuntimeError) as exc:
-        raise SweepError(f"cannot join the Ray cluster at {address}: {_one_line(exc)}") from None
+        raise SweepError(f"cannot join the Ray cluster at {where}: {_one_line(exc)}") from None
     return True
 
 
@@ -249,8 +251,9 @@ def ray_outcomes(
     """Run tasks on Ray, at most ``jobs`` at once (None: as many as the cluster takes)."""
     if not tasks:
         return
-    ray = _ray(local=address is None and not os.environ.get("RAY_ADDRESS"))
-    started = _connect(ray, address, jobs)
+    address, where = ray_address.checked(address)  # named and probed before Ray is asked
+    ray = _ray(local=address is None)
+    started = _connect(ray, address, jobs, where)
     remote = ray.remote(num_cpus=1, max_retries=0)(_on_node)
     queue, running = list(tasks), {}
     limit = jobs or len(tasks)

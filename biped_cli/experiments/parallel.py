@@ -9,10 +9,13 @@ from __future__ import annotations
 
 import logging
 import os
+import re
+import shutil
 import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 from biped_cli.experiments.cluster import TaskFailure, TaskOutcome, ray_outcomes
 from biped_cli.experiments.sweep import SweepError, Task, pending, run_task
@@ -78,6 +81,35 @@ def watch_driver(pid: int, interval_s: float = 0.2) -> None:
     threading.Thread(target=watch, name="biped-driver-watch", daemon=True).start()
 
 
+_SHM_LEFTOVER = re.compile(r"sem\.loky-(\d+)-\w+|joblib_memmapping_folder_(\d+)_.+")
+
+
+def clean_dead_sweeps(shm: Path = Path("/dev/shm")) -> int:
+    """Remove the semaphores and memmap folders that killed sweeps (SIGKILL of the whole
+    process group takes loky's resource tracker too) left in ``shm``: only this user's, only
+    of drivers that are gone. Returns how many were removed."""
+    try:
+        entries = list(shm.iterdir())
+    except OSError:
+        return 0
+    removed = 0
+    for path in entries:
+        m = _SHM_LEFTOVER.fullmatch(path.name)
+        try:
+            if m is None or path.lstat().st_uid != os.getuid():
+                continue
+            if _driver_alive(int(m[1] or m[2])):
+                continue
+            if path.is_dir() and not path.is_symlink():
+                shutil.rmtree(path)
+            else:
+                path.unlink()
+            removed += 1
+        except OSError:  # gone meanwhile, or not ours to remove after all
+            continue
+    return removed
+
+
 def _watched_task(task: Task, command: str, driver_pid: int) -> int:
     """``run_task`` in a worker that stops when its driver is gone."""
     watch_driver(driver_pid)
@@ -92,6 +124,7 @@ def _loky_outcomes(tasks: Sequence[Task], jobs: int, command: str) -> Iterator[T
         for task in tasks:  # in-process: no worker start-up, plain tracebacks
             yield TaskOutcome(ran=run_task(task, command))
         return
+    clean_dead_sweeps()  # what killed sweeps left in shared memory
     driver = os.getpid()
     calls = [joblib.delayed(_watched_task)(task, command, driver) for task in tasks]
     for ran in joblib.Parallel(n_jobs=jobs, return_as="generator_unordered")(calls):

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from biped_cli.atomic import clean_leftovers
-from biped_cli.errors import StoreError
+from biped_cli.errors import DamagedTableError, StoreError
 from biped_cli.learning import storefile
 from biped_cli.learning.lookup import LookupTable
 
@@ -205,26 +205,27 @@ def _checked_table(states: list, n_states: int, n_actions: int, path: Path) -> L
     """A table read from the store, or a StoreError if any part is out of range."""
     relearn = f"lookup store {path} holds a damaged table"
     if not (1 <= n_states <= 100_000 and 1 <= n_actions <= 64):
-        raise StoreError(f"{relearn} (size {n_states} x {n_actions}); relearn it")
+        raise DamagedTableError(f"{relearn} (size {n_states} x {n_actions}); relearn it")
     if len(states) != n_states or [s[0] for s in states] != list(range(n_states)):
-        raise StoreError(f"lookup store {path} holds an incomplete table; relearn it")
+        raise DamagedTableError(f"lookup store {path} holds an incomplete table; relearn it")
     try:
         rows = [json.loads(s[2]) for s in states]
         if any(not isinstance(r, list) or len(r) != n_actions for r in rows):
-            raise StoreError(f"{relearn} (Q of shape other than {n_states} x {n_actions}); "
+            raise DamagedTableError(f"{relearn} (Q of shape other than {n_states} x {n_actions}); "
                              "relearn it")
         q = np.array(rows, dtype=float)
         actions = [int(s[3]) for s in states]
         nexts = [int(s[4]) for s in states]
         angles = [float(s[1]) for s in states]
     except (ValueError, TypeError):
-        raise StoreError(f"lookup store {path} holds unreadable values; relearn it") from None
+        raise DamagedTableError(f"lookup store {path} holds unreadable values; "
+                                "relearn it") from None
     if not np.all(np.isfinite(q)):
-        raise StoreError(f"{relearn} (Q values not finite); relearn it")
+        raise DamagedTableError(f"{relearn} (Q values not finite); relearn it")
     if any(not 0 <= a < n_actions for a in actions):
-        raise StoreError(f"{relearn} (an optimal action out of range); relearn it")
+        raise DamagedTableError(f"{relearn} (an optimal action out of range); relearn it")
     if any(not -1 <= n < n_states for n in nexts) or not np.all(np.isfinite(angles)):
-        raise StoreError(f"{relearn} (a next state out of range); relearn it")
+        raise DamagedTableError(f"{relearn} (a next state out of range); relearn it")
     return LookupTable(q=q, optimal_action=tuple(actions), next_state=tuple(nexts),
                        angles_deg=tuple(angles))
 

@@ -32,6 +32,7 @@ import numpy as np
 
 from biped_cli.config import Config, JointConfig
 from biped_cli.envs import grid_deg, make_env
+from biped_cli.errors import DamagedTableError
 from biped_cli.learning.lookup import LookupTable
 from biped_cli.learning.runner import Rngs, learn
 from biped_cli.learning.store import Key, LookupStore
@@ -126,9 +127,22 @@ class Tables:
     seconds: float
 
 
+def _own_table(store: LookupStore, key: Key, strides: int,
+               seed: int) -> tuple[dict, LookupTable] | None:
+    """The stored table of this seed, or None: then it is learned (and stored). Another
+    seed's table is never used (the walk of a seed must not depend on what ran before it),
+    and a damaged one is learned again, which replaces it."""
+    try:
+        found = store.find(key, strides, seed)
+    except DamagedTableError:
+        return None
+    return found if found is not None and found[0]["seed"] == seed else None
+
+
 def obtain_tables(config: Config, pattern: GaitPattern, store_path: Path,
                   legs=("left", "right")) -> Tables:
-    """Every segment table of both legs: reused from the store, or learned and stored."""
+    """Every segment table of both legs, learned with the walk's seed: reused from the store,
+    or learned and stored."""
     store = LookupStore(store_path)
     t0 = time.perf_counter()
     out: dict[tuple[str, str, int], LookupTable] = {}
@@ -140,7 +154,7 @@ def obtain_tables(config: Config, pattern: GaitPattern, store_path: Path,
                 if seg.holds:
                     continue
                 key = segment_key(config, seg, leg)
-                found = store.find(key, strides, config.run.seed)
+                found = _own_table(store, key, strides, config.run.seed)
                 if found is None:
                     task = segment_config(config, seg)
                     env = make_env(task, joint, leg=leg)
