@@ -1,7 +1,9 @@
 """Configuration, parsed once: YAML and command-line values become one frozen ``Config``.
 
-``schema`` (the dataclasses and their thesis defaults), ``physics`` and ``vision`` (their
-sections), ``load`` (defaults < file < overrides, validated) and ``dump`` (commented YAML).
+``schema`` (the dataclasses and their thesis defaults), ``physics``, ``vision`` and ``walk``
+(their sections), ``ranges`` (a field's range in its metadata, one validator), ``limits``
+(the bounds every run is held to), ``load`` (defaults < file < overrides, validated) and
+``dump`` (commented YAML).
 Imports only ``biped_cli.errors``; everything else in the package may import it.
 """
 
