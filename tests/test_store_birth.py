@@ -162,6 +162,7 @@ def test_a_locked_store_is_busy_not_corrupt(tmp_path, monkeypatch):
             with pytest.raises(StoreBusyError, match="locked by another process") as info:
                 call(LookupStore(path))
             assert "move it away" not in str(info.value)
+            assert f"held by pid {os.getpid()} (this process)" in str(info.value)
     finally:
         holder.close()
     assert LookupStore(path).find(KEY, 3, 0) is not None  # nothing was harmed

@@ -44,16 +44,42 @@ _CANNOT_OPEN = ("SQLITE_CANTOPEN", "SQLITE_READONLY", "SQLITE_PERM", "SQLITE_IOE
                 "SQLITE_FULL", "SQLITE_AUTH", "SQLITE_NOLFS")
 
 
+def holders(path: Path) -> list[str]:
+    """``pid N (command)`` of every process with ``path`` open, as far as /proc shows them
+    (Linux; another user's processes only to root), else an empty list."""
+    try:
+        target, procs = os.path.realpath(path), list(Path("/proc").iterdir())
+    except OSError:
+        return []
+    found = []
+    for proc in procs:
+        if not proc.name.isdigit():
+            continue
+        try:
+            if not any(os.path.realpath(fd) == target for fd in (proc / "fd").iterdir()):
+                continue
+            command = (proc / "cmdline").read_bytes().replace(b"\0", b" ").decode(
+                "utf-8", "replace").strip()
+        except OSError:  # gone meanwhile, or not ours to look at
+            continue
+        name = "this process" if int(proc.name) == os.getpid() else command[:60]
+        found.append(f"pid {proc.name} ({name})")
+    return found
+
+
 def refusal(path: Path, exc: sqlite3.Error, doing: str = "open",
             otherwise: StoreError | None = None) -> StoreError:
     """The one-line error for an SQLite failure on the store at ``path``, by its kind
     (``otherwise``, when given, for a fault of the file's content)."""
     name = getattr(exc, "sqlite_errorname", "") or ""
     if name.startswith(_BUSY):
+        who = holders(path)
+        held = f"held by {', '.join(who[:3])}" if who else "another learn, execute, walk or " \
+            "sweep is writing it"
         return StoreBusyError(
             f"lookup store {path} is locked by another process (still busy after "
-            f"{BUSY_TIMEOUT_S:g} s): another learn, execute, walk or sweep is writing it; "
-            "retry when it has finished, or pass another --store"
+            f"{BUSY_TIMEOUT_S:g} s; {held}); retry when it has finished, or pass another "
+            "--store"
         )
     if name.startswith(_CANNOT_OPEN):
         return StoreError(f"cannot {doing} lookup store {path}: {exc}; check the path, its "
