@@ -3,6 +3,7 @@
 - SIGKILL of `biped detect` at every rename of its write path leaves no `detect-*` folder or a
   complete one, and the next run leaves no hidden temporary.
 - SIGTERM at the same points is handled like Ctrl-C: exit 143 and no temporary left at all.
+- A full disk or Ctrl-C midway leaves no sighting folder and no temporary.
 - Leftovers of dead writers of *other* targets (a hidden workbook temporary, a `.walk-*`
   folder, a parked `.old` folder) are cleared, or put back, by the next run into the same
   results folder; a live writer's are left alone.
@@ -12,10 +13,13 @@ Children are forked from the test once its imports are warm, and killed by real 
 
 from __future__ import annotations
 
+import errno
 import os
 import signal
 import subprocess
 from pathlib import Path
+
+import pytest
 
 DETECT = ("detect", "-q")
 SIGHTING = {"scene.png", "detection.json", "Detection.xlsx", "fig9_8_reference_points.png",
@@ -127,3 +131,21 @@ def test_a_rerun_of_a_sweep_target_clears_a_hidden_workbook_temporary(tmp_path, 
     stale.write_bytes(b"PK")
     assert cli(*DETECT, "--results", results)[0] == 0
     assert not stale.exists() and {p.name for p in folder.iterdir()} == SIGHTING
+
+
+@pytest.mark.parametrize(("fault", "code", "said"), [
+    (OSError(errno.ENOSPC, "No space left on device"), 4, "No space left on device"),
+    (KeyboardInterrupt(), 130, "interrupted; no partial outputs were kept"),
+])
+def test_a_full_disk_or_ctrl_c_midway_leaves_no_sighting(tmp_path, cli, monkeypatch, fault,
+                                                         code, said):
+    from biped_cli.vision import drawing
+
+    def midway(*args, **kwargs):  # scene.png is written by then
+        raise fault
+
+    monkeypatch.setattr(drawing, "draw_all", midway)
+    results = tmp_path / "results"
+    got, _, err = cli(*DETECT, "--results", results)
+    assert got == code and said in err and len(err.splitlines()) == 1, err
+    assert _sightings(results) == [] and not list(results.rglob(".*"))
