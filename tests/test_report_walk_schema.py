@@ -112,3 +112,17 @@ def test_a_stray_run_json_at_the_top_hides_no_run(tmp_path, cli):
     runs, _, _ = scan(results)
     assert len(runs) == 1
     assert len(load_walks(results)) == 1
+
+
+@pytest.mark.parametrize(("key", "value"), [("seed", 10**400), ("seed", -1),
+                                            ("strides", 10**7)])
+def test_a_learning_records_numbers_are_held_to_their_ranges(tmp_path, cli, key, value):
+    results = tmp_path / "results"
+    code, _, err = cli("learn", "--joint", "hip", "--strides", "3", "--backend", "grid", "-q",
+                       "--results", results, "--store", tmp_path / "s.sqlite")
+    assert code == 0, err
+    (run_json,) = results.glob("*/run.json")
+    info = json.loads(run_json.read_text())
+    run_json.write_text(json.dumps({**info, key: value}))
+    runs, _, damaged = scan(results)
+    assert runs == [] and len(damaged) == 1 and "out of range" in damaged[0][1]

@@ -17,6 +17,8 @@ import numpy as np
 import pandas as pd
 
 from biped_cli.config import Config
+from biped_cli.config.limits import MAX_STRIDES
+from biped_cli.config.names import MAX_SEED
 from biped_cli.experiments.forgetting import StudyDesign, study_config
 from biped_cli.experiments.runfolder import RUN_JSON, load_run, read_run
 from biped_cli.learning.records import EPISODES_CSV, QTABLES_CSV, DamagedRunError, RunRecords
@@ -59,8 +61,10 @@ def _entry(folder: Path, info: dict) -> RunEntry:
         if not ok:
             what = "an integer" if kind is int else "a string"
             raise DamagedRunError(f"{where}: {key!r} missing or not {what}")
-    if info["strides"] < 1 or info["phase"] not in ("learning", "execution"):
+    if not 1 <= info["strides"] <= MAX_STRIDES or info["phase"] not in ("learning", "execution"):
         raise DamagedRunError(f"{where}: phase or strides out of range")
+    if not 0 <= info["seed"] <= MAX_SEED:
+        raise DamagedRunError(f"{where}: 'seed' out of range (0..{MAX_SEED})")
     if not isinstance(info.get("timings_s", {}), dict):
         raise DamagedRunError(f"{where}: 'timings_s' is not an object")
     for name in (EPISODES_CSV, QTABLES_CSV):
