@@ -5,8 +5,10 @@ they grow. Here a table is one row of ``lookup_tables`` keyed by (scenario, join
 fingerprint of the learning configuration, strides, seed), with one indexed row per state in
 ``lookup_states``. A learning run writes its table in one transaction, after its run folder has
 landed; a file that is not such a database, or carries a newer schema, is refused and left
-untouched (a version-1 store, keyed without the seed, is upgraded in place). A table is checked
-when it is read: one that is out of range or the wrong shape is refused, with a word to relearn.
+untouched (a version-1 store, keyed without the seed, is upgraded in place). A new store is
+born whole, and a busy, unopenable or foreign file each get their own refusal (``storefile``).
+A table is checked when it is read: one that is out of range or the wrong shape is refused
+(``DamagedTableError``), with a word to relearn.
 """
 
 from __future__ import annotations
