@@ -210,3 +210,13 @@ def test_a_wal_store_on_a_read_only_folder_cannot_be_opened(tmp_path):
     finally:
         folder.chmod(0o755)
     assert "cannot" in str(info.value) and "move it away" not in str(info.value)
+
+
+def test_a_new_store_has_an_ordinary_files_mode(tmp_path):
+    mask = os.umask(0o022)
+    try:
+        path = tmp_path / "s.sqlite"
+        LookupStore(path).save(KEY, 3, _table(), 0, "r")
+    finally:
+        os.umask(mask)
+    assert path.stat().st_mode & 0o777 == 0o644

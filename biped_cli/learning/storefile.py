@@ -139,6 +139,9 @@ def create(path: Path) -> None:
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=".tmp",
                                dir=path.parent)
     os.close(fd)
+    mask = os.umask(0)
+    os.umask(mask)
+    os.chmod(tmp, 0o666 & ~mask)  # mkstemp makes 0600; a store is an ordinary file
     try:
         con = sqlite3.connect(tmp, isolation_level=None)
         try:
