@@ -7,8 +7,10 @@ settings of the LIPM preview walker (``locomotion.freewalk``), measured with
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass
 from typing import Any
+
+from biped_cli.config.ranges import check_ranges, ranged
 
 SOURCE = "our choice (measured, benchmarks/free_walk.py)"
 
@@ -16,7 +18,7 @@ SOURCE = "our choice (measured, benchmarks/free_walk.py)"
 def _f(default: Any, help: str, source: str = SOURCE, lo: float | None = None,
        hi: float | None = None) -> Any:
     """A dataclass field with help text, its source and its allowed range."""
-    return field(default=default, metadata={"help": help, "source": source, "range": (lo, hi)})
+    return ranged(default, help, source, lo=lo, hi=hi)
 
 
 @dataclass(frozen=True)
@@ -84,10 +86,4 @@ class FreeWalkConfig:
 
     def validate(self) -> list[str]:
         """Human-readable problems with these settings (empty when fine)."""
-        problems = []
-        for f in fields(self):
-            lo, hi = f.metadata["range"]
-            v = getattr(self, f.name)
-            if (lo is not None and v < lo) or (hi is not None and v > hi):
-                problems.append(f"free.{f.name} must be in [{lo}, {hi}], got {v}")
-        return problems
+        return check_ranges("free", self)
