@@ -76,6 +76,8 @@ class FreeWalkConfig:
                              "typical MEMS IMU", lo=0.0, hi=5.0)
     gyro_noise_deg_s: float = _f(0.5, "gyro noise, one sigma per reading (deg/s)",
                                  "typical MEMS gyro", lo=0.0, hi=20.0)
+    gyro_bias_deg_s: float = _f(0.05, "gyro bias, one sigma, drawn once per walk (deg/s)",
+                                 "a calibrated MEMS gyro", lo=0.0, hi=5.0)
     encoder_noise_deg: float = _f(0.05, "joint encoder noise, one sigma per reading (deg)",
                                   "a 12-bit magnetic encoder is 0.09 deg per count", lo=0.0,
                                   hi=2.0)

@@ -42,6 +42,13 @@ class FreeLook:
                 "found": self.found, "ball_est_xy_m": est}
 
 
+def _whole(centre_px, radius_px: float, cfg) -> bool:
+    """Whether a ball's image lies wholly inside the frame."""
+    u, v = centre_px
+    return (radius_px <= u <= cfg.image_width - radius_px
+            and radius_px <= v <= cfg.image_height - radius_px)
+
+
 class FreeEyes:
     """Renders, detects and localizes on request, for one free walk."""
 
@@ -96,6 +103,8 @@ class FreeEyes:
                 and margin <= px[1] <= cfg.image_height - margin)
         det = features.detect(self.reference[id(cfg)], shot.bgr, cfg)
         est = None
+        if det is not None and not _whole(det.centre_px, det.radius_px, cfg):
+            det = None  # a ball cut by the frame's edge: its centre is not where it seems
         if det is not None:
             xyz = localization.localize_ball(det.centre_px, det.radius_px, view, proj,
                                              cfg.image_width, cfg.image_height,

@@ -82,7 +82,7 @@ class FreeMission:
         self.reach_m = config.vision.ball_radius_m + fc.stop_aim_m + g.ankle_to_toe_m
         self.ball_est: np.ndarray | None = None
         self.sightings: list = []
-        self.misses, self.lost, self.turned = 0, False, 0.0
+        self.misses, self.lost, self.turned, self.searches = 0, False, 0.0, 0
         self.mode = "stand"
         self.strides = [FreeStride(0, "left", 0.0)]
         self.rows: list[list[float]] = []
@@ -125,13 +125,20 @@ class FreeMission:
         self.ctl.set_target(fs.frame_of(f, self.fc.stance_width_m))
 
     def _search_turn(self) -> bool:
-        """Turn in place by one search step; False once a full turn is used up."""
+        """Turn in place to the next search heading: one step to the left, then back past
+        the start to one step to the right, then on to the right round to where the left
+        look was; False when every heading has been looked at."""
         step = math.radians(self.fc.search_turn_deg)
-        if self.turned + step > 2 * math.pi + 1e-9:
+        n = int(math.ceil(2 * math.pi / step - 1e-9))  # headings in a full turn
+        offsets = [step] + [-k * step for k in range(1, n - 1)]
+        if self.searches >= len(offsets):
             return False
-        self.turned += step
+        prev = 0.0 if self.searches == 0 else offsets[self.searches - 1]
+        turn = offsets[self.searches] - prev
+        self.searches += 1
+        self.turned += abs(turn)
         x, y, yaw = fs.frame_of(self.est.feet[self.ctl.support], self.fc.stance_width_m)
-        self.ctl.set_target((x, y, yaw + step))
+        self.ctl.set_target((x, y, yaw + turn))
         self.mode = "search"
         return True
 

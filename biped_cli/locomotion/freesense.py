@@ -50,6 +50,7 @@ class Senses:
     def __init__(self, world: FreeWorld, cfg: FreeWalkConfig, rng: np.random.Generator) -> None:
         self.world, self.cfg, self.rng = world, cfg, rng
         self.bias = rng.normal(0.0, math.radians(cfg.imu_bias_deg), 2)
+        self.gyro_bias = rng.normal(0.0, math.radians(cfg.gyro_bias_deg_s), 3)
 
     def read(self) -> Reading:
         """Read every sensor once."""
@@ -63,7 +64,7 @@ class Senses:
         imu = math.radians(c.imu_noise_deg)
         roll += self.bias[0] + float(rng.normal(0.0, imu))
         pitch += self.bias[1] + float(rng.normal(0.0, imu))
-        gyro = rot.T @ ang + rng.normal(0.0, math.radians(c.gyro_noise_deg_s), 3)
+        gyro = rot.T @ ang + self.gyro_bias + rng.normal(0.0, math.radians(c.gyro_noise_deg_s), 3)
         feet = w.feet()
         cop = {}
         for s in SIDES:
@@ -88,6 +89,9 @@ class Estimator:
     """The robot's belief: its feet on the ground (x, y, yaw of each ankle point), its torso
     attitude and its centre of mass, from the stance foot up through the encoders.
 
+    The heading is the gyro's integrated yaw rate (turning soles slip in yaw, so the feet's
+    own headings would drift); roll and pitch are the IMU's attitude.
+
     The CoM's position from the encoders and the IMU is noisy, and differencing it would make
     its velocity noisier still; a steady-state Kalman filter on the pendulum (driven by the
     ZMP the pattern asks for) smooths both."""
@@ -102,6 +106,7 @@ class Estimator:
         self.raw_com = np.zeros(3)
         self.torso_rot = np.eye(3)
         self.torso_pos = np.zeros(3)
+        self.yaw = 0.0
 
     def _foot_in_torso(self, side: str, legs) -> tuple[np.ndarray, np.ndarray]:
         return self.body.frames(side, legs[side])["foot"]
@@ -123,11 +128,11 @@ class Estimator:
 
     def update(self, r: Reading, stance: str) -> None:
         """New readings while standing on ``stance`` (its pose is taken as known)."""
-        ankle_t, foot_rt = self._foot_in_torso(stance, r.legs)
+        ankle_t, _ = self._foot_in_torso(stance, r.legs)
         foot = self.feet[stance]
-        # torso yaw from the stance foot's heading and the leg's encoders; tilt from the IMU
-        yaw = foot.yaw - tilt(foot_rt)[2]
-        self.torso_rot = rot_z(yaw) @ rot_y(r.pitch) @ rot_x(r.roll)
+        tilted = rot_y(r.pitch) @ rot_x(r.roll)
+        self.yaw += float((tilted @ r.gyro)[2]) * self.dt
+        self.torso_rot = rot_z(self.yaw) @ tilted
         ankle_w = np.array([foot.x, foot.y, self.ankle_h])
         self.torso_pos = ankle_w - self.torso_rot @ ankle_t
         com = self.torso_pos + self.torso_rot @ self.body.com(r.legs)
@@ -146,16 +151,15 @@ class Estimator:
         self.vel = np.array([*(v + self.gain[1] * err), 0.0])
 
     def landed(self, r: Reading, side: str) -> Footstep:
-        """``side`` has touched down: its pose from the other foot by the encoders (odometry)."""
+        """``side`` has touched down: its position from the other foot by the encoders, its
+        heading from the gyro's and the encoders' (odometry)."""
         other = "left" if side == "right" else "right"
-        a_o, r_o = self._foot_in_torso(other, r.legs)
+        a_o, _ = self._foot_in_torso(other, r.legs)
         a_s, r_s = self._foot_in_torso(side, r.legs)
-        rel = r_o.T @ (a_s - a_o)  # the landed ankle in the other foot's frame
-        d_yaw = wrap(tilt(r_o.T @ r_s)[2])
+        rel = self.torso_rot @ (a_s - a_o)
         base = self.feet[other]
-        c, s = math.cos(base.yaw), math.sin(base.yaw)
-        step = Footstep(side, base.x + c * rel[0] - s * rel[1], base.y + s * rel[0] + c * rel[1],
-                        wrap(base.yaw + d_yaw))
+        step = Footstep(side, base.x + float(rel[0]), base.y + float(rel[1]),
+                        wrap(tilt(self.torso_rot @ r_s)[2]))
         self.feet[side] = step
         return step
 

@@ -111,7 +111,9 @@ class FreeWalker:
         return self.stage == "settle" and self.settle_t >= self.cfg.settle_s
 
     def _supports(self) -> list[fs.Footstep]:
-        return [self.est.feet[self.support]] + self.landings
+        """The feet the ZMP moves over: none when there is nowhere to step (it goes to the
+        feet's midpoint)."""
+        return [self.est.feet[self.support]] + self.landings if self.landings else []
 
     def _build_ref(self, first_double_s: float | None = None) -> None:
         mid = None

@@ -1,0 +1,101 @@
+"""biped walk --robot biped12: the free walk end to end, its determinism, and physics saying
+no (the balance terms off, a push too hard)."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import pytest
+from openpyxl import load_workbook
+
+from biped_cli.config import resolve
+from biped_cli.locomotion.freemission import free_walk
+
+
+def _walk(cli, results, *extra):
+    return cli("walk", "--robot", "biped12", "--results", results, "-q", *extra)
+
+
+@pytest.fixture(scope="module")
+def walked(tmp_path_factory):
+    """One free walk to a ball 1.1 m ahead, 0.25 m to the left, through the CLI."""
+    from biped_cli.cli.main import main
+
+    results = tmp_path_factory.mktemp("free")
+    code = main(["walk", "--robot", "biped12", "--ball", "1.1", "0.25", "--results",
+                 str(results), "-q"])
+    (folder,) = results.glob("walk-biped12-none-*")
+    return code, folder, json.loads((folder / "run.json").read_text())
+
+
+def test_free_walk_reaches_the_ball_facing_it(walked):
+    code, folder, info = walked
+    assert code == 0, info
+    assert info["outcome"] == "reached" and info["falls"] == 0 and info["robot"] == "biped12"
+    assert info["guide"] == "none" and not info["ball_touched"]
+    lo, hi = info["stop_band_m"]
+    assert lo <= info["stop_gap_m"] <= hi and abs(info["heading_error_deg"]) <= 10.0
+    assert info["push"] is None and info["stop_aim_m"] == pytest.approx(0.175)
+    # it looked at the start and at every touchdown while walking, with its own pose
+    looks = info["looks"]
+    assert looks[0]["found"] and len(looks) >= info["strides"] - 1
+    assert any("idealised" in a for a in info["aids"])
+
+
+def test_free_walk_writes_every_output(walked):
+    _, folder, info = walked
+    for name in ("Walk.xlsx", "ticks.csv", "walk_progress.png", "walk_footprints.png",
+                 "walk_zmp.png", "walk.gif", "config.yaml", "command.txt"):
+        assert (folder / name).is_file(), name
+    wb = load_workbook(folder / "Walk.xlsx")
+    rows = list(wb["Steps"].values)
+    assert rows[0][0] == "Step" and len(rows) - 1 == info["strides"]
+    assert wb["Steps"].freeze_panes == "A2"
+    run = dict(list(wb["Run"].values)[1:])
+    assert run["outcome"] == "reached" and run["robot"] == "biped12"
+    header = (folder / "ticks.csv").read_text().splitlines()[0].split(",")
+    assert header[:2] == ["stage", "t_s"] and "ball_x_m" in header
+    assert "q_left_ankle_roll_deg" in header
+
+
+def test_same_seed_same_walk(walked):
+    """The mission again with the same seed (no files): the same steps and the same stop."""
+    _, _, info = walked
+    config = resolve(None, {"walk": {"robot": "biped12"}})
+    config = dataclasses.replace(config, walk=dataclasses.replace(config.walk, gif_fps=0.0))
+    from biped_cli.experiments.detection import load_reference
+
+    again = free_walk(config, (1.1, 0.25), load_reference(config.vision))
+    assert again.stop_gap_m == pytest.approx(info["stop_gap_m"], abs=1e-12)
+    assert len(again.strides) == info["strides"]
+
+
+def test_without_its_balance_terms_the_free_walker_falls(cli, tmp_path):
+    """Physics says no: no CoM servo and no ankle levelling, and the robot falls (exit 20)
+    with a complete folder that says so."""
+    cfg = tmp_path / "off.yaml"
+    cfg.write_text("free:\n  com_p: 0.0\n  com_d: 0.0\n  ankle_level_gain: 0.0\n"
+                   "  step_adjust_gain: 0.0\n")
+    code, _, err = _walk(cli, tmp_path, "--ball", "2.5", "0", "--config", cfg)
+    assert code == 20, err
+    (folder,) = tmp_path.glob("walk-biped12-*")
+    info = json.loads((folder / "run.json").read_text())
+    assert info["outcome"] == "fell" and info["falls"] == 1 and info["fall_reason"]
+
+
+def test_a_hard_push_is_recorded_and_topples_it(cli, tmp_path):
+    code, _, err = _walk(cli, tmp_path, "--ball", "2.5", "0", "--push", "40", "--seed", "3")
+    assert code == 20, err
+    (folder,) = tmp_path.glob("walk-biped12-*")
+    push = json.loads((folder / "run.json").read_text())["push"]
+    assert push["impulse_ns"] == 40 and push["duration_s"] == 0.1
+    assert 0 <= push["direction_deg"] < 360 and push["time_s"] > 1.0
+
+
+def test_push_and_guide_need_the_right_robot(cli, tmp_path):
+    code, _, err = cli("walk", "--ball", "1.5", "0", "--push", "5", "--results", tmp_path)
+    assert code == 2 and "--robot biped12" in err
+    code, _, err = _walk(cli, tmp_path, "--ball", "1.5", "0", "--guide", "sagittal")
+    assert code == 2 and "biped12 balances itself" in err
+    assert not list(tmp_path.glob("walk-*"))
