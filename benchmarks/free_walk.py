@@ -4,6 +4,7 @@
     python benchmarks/free_walk.py pushes [--impulse 5] [--walks 20]
     python benchmarks/free_walk.py push-limit [--impulses 5 7.5 10 12.5 15]
     python benchmarks/free_walk.py speed
+    python benchmarks/free_walk.py ablation [--impulse 5] [--walks 10]
 
 Every walk is the whole mission with vision (``locomotion.freemission.free_walk``: the
 first look, the search turn when the ball is not in view, a look at every touchdown), the
@@ -42,17 +43,23 @@ def grid(kind: str) -> list[tuple[float, float]]:
     return [(round(x, 3), round(y, 3)) for x, y in pts]
 
 
-def one(xy, seed: int, push: float | None) -> dict:
-    """One whole free walk; its figures."""
-    config = resolve(None, {"run": {"seed": seed}, "walk": {"robot": "biped12"}})
+def one(xy, seed: int, push: float | None, free: dict | None = None) -> dict:
+    """One whole free walk (``free``: settings of the free: section); its figures."""
+    config = resolve(None, {"run": {"seed": seed}, "walk": {"robot": "biped12"},
+                            "free": free or {}})
     config = dataclasses.replace(config, walk=dataclasses.replace(config.walk, gif_fps=0.0))
     t0 = time.perf_counter()
     r = free_walk(config, xy, load_reference(config.vision), push)
+    lands = [(s.end_s, s.foot_true) for s in r.strides if np.isfinite(s.end_s)]
+    steady = float("nan")
+    if len(lands) > 6:  # from the third touchdown to the third-last: walking, not starting
+        (t1, f1), (t2, f2) = lands[2], lands[-3]
+        steady = math.hypot(f2[0] - f1[0], f2[1] - f1[1]) / (t2 - t1)
     return {"xy": xy, "seed": seed, "outcome": r.outcome.value, "gap": r.stop_gap_m,
             "heading": r.heading_error_deg, "moved": r.ball_moved_m, "steps": len(r.strides),
             "sim_s": r.sim_s, "wall_s": time.perf_counter() - t0, "push": r.push,
             "turned": r.turned_deg, "reason": r.reason,
-            "speed": r.distance_walked_m / max(r.sim_s, 1e-9)}
+            "speed": r.distance_walked_m / max(r.sim_s, 1e-9), "steady_speed": steady}
 
 
 def run_all(jobs, n_jobs: int) -> list[dict]:
@@ -128,14 +135,42 @@ def speed(args) -> None:
     t0 = time.perf_counter()
     r = one((3.0 + 0.435, 0.0), 0, None)
     print(f"straight walk to a ball 3.435 m ahead (3 m of walking): {r['outcome']}, "
-          f"{r['steps']} steps, mean speed {r['speed']:.3f} m/s over {r['sim_s']:.1f} s "
+          f"{r['steps']} steps, walking speed {r['steady_speed']:.3f} m/s (third to "
+          f"third-last touchdown), mean {r['speed']:.3f} m/s over all {r['sim_s']:.1f} s "
           f"simulated (stand and settle included), {time.perf_counter() - t0:.2f} s wall "
           f"with a look at every touchdown, load {os.getloadavg()[0]:.1f}")
 
 
+ABLATIONS = {
+    "all terms on": {},
+    "no CoM servo (com_p = com_d = 0)": {"com_p": 0.0, "com_d": 0.0},
+    "no CoM velocity term (com_d = 0)": {"com_d": 0.0},
+    "no ankle levelling": {"ankle_level_gain": 0.0},
+    "no step adjustment": {"step_adjust_gain": 0.0},
+    "no re-planning blend": {"replan_blend": 0.0},
+    "ideal sensors (no noise, no bias)": {"imu_noise_deg": 0.0, "imu_bias_deg": 0.0,
+                                          "gyro_noise_deg_s": 0.0, "gyro_bias_deg_s": 0.0,
+                                          "encoder_noise_deg": 0.0, "cop_noise_m": 0.0},
+}
+
+
+def ablation(args) -> None:
+    print(f"each row: {args.walks} walks to (3, 0), a {args.impulse} N s push from the seed; "
+          f"load {os.getloadavg()[0]:.1f}")
+    print("| free walker | reached | fell | other | median gap (m) |")
+    print("|---|---|---|---|---|")
+    for name, free in ABLATIONS.items():
+        out = run_all([((3.0, 0.0), 100 + k, args.impulse, free) for k in range(args.walks)],
+                      args.jobs)
+        ok = [r for r in out if r["outcome"] == "reached"]
+        fell = sum(r["outcome"] == "fell" for r in out)
+        gap = statistics.median(r["gap"] for r in ok) if ok else float("nan")
+        print(f"| {name} | {len(ok)} | {fell} | {len(out) - len(ok) - fell} | {gap:.3f} |")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("what", choices=("positions", "pushes", "push-limit", "speed"))
+    ap.add_argument("what", choices=("positions", "pushes", "push-limit", "speed", "ablation"))
     ap.add_argument("--grid", choices=("tune", "report"), default="report")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--impulse", type=float, default=5.0)
@@ -143,8 +178,8 @@ def main() -> None:
     ap.add_argument("--walks", type=int, default=20)
     ap.add_argument("--jobs", type=int, default=2)
     args = ap.parse_args()
-    {"positions": positions, "pushes": pushes, "push-limit": push_limit, "speed": speed}[
-        args.what](args)
+    {"positions": positions, "pushes": pushes, "push-limit": push_limit, "speed": speed,
+     "ablation": ablation}[args.what](args)
 
 
 if __name__ == "__main__":

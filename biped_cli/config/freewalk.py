@@ -53,6 +53,8 @@ class FreeWalkConfig:
     step_adjust_gain: float = _f(1.0, "capture-point step adjustment: the landing moves by "
                                  "this fraction of the DCM error grown to touchdown", lo=0.0,
                                  hi=3.0)
+    adjust_deadband_m: float = _f(0.02, "capture-point errors up to this size (m) move no "
+                                  "landing", lo=0.0, hi=0.2)
     max_adjust_m: float = _f(0.08, "largest step adjustment (m)", lo=0.0, hi=0.25)
     replan_blend: float = _f(0.5, "at each touchdown the pattern's CoM state moves this "
                              "fraction of the way to the estimated one", lo=0.0, hi=1.0)

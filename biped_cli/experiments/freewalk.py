@@ -72,8 +72,7 @@ def run_free_walk(config: Config, req, xy, push_ns: float | None, say) -> tuple[
         from biped_cli.outputs.freewalk import write_free_outputs
 
         label = {"robot": w.robot, "guide": w.guide_mode, "ranging": RANGING}
-        write_free_outputs(tmp, result, label, xy, config.vision.ball_radius_m,
-                           w.tick_decimation, w.gif_fps)
+        write_free_outputs(tmp, result, label, xy, config.vision.ball_radius_m, w.gif_fps)
         timings["outputs_s"] = time.perf_counter() - t0
         write_metadata(tmp, config, req.command, {"started": started, "finished": now(),
                                                    **info, "timings_s": timings})

@@ -21,6 +21,11 @@ class BodyModel:
     def __init__(self, layout: MassLayout, thigh_m: float, shank_m: float) -> None:
         self.layout, self.thigh_m, self.shank_m = layout, thigh_m, shank_m
         self.total_kg = layout.torso_kg + sum(m for leg in layout.legs.values() for _, m, _ in leg)
+        # per leg and frame: the mass riding on it and its first moment in that frame
+        self._lumps = {side: {f: (sum(m for g, m, _ in leg if g == f),
+                                  sum((m * c for g, m, c in leg if g == f), np.zeros(3)))
+                              for f in ("hip", "thigh", "shank", "foot")}
+                       for side, leg in layout.legs.items()}
 
     def frames(self, side: str, q: tuple[float, ...]) -> dict[str, tuple[np.ndarray, np.ndarray]]:
         """Origin (torso frame, m) and rotation of each leg frame: hip, thigh, shank, foot."""
@@ -38,8 +43,8 @@ class BodyModel:
         """The CoM (m, torso frame) with the legs at these angles."""
         moment = self.layout.torso_kg * self.layout.torso_com_m
         for side, q in legs.items():
-            frames = self.frames(side, q)
-            for frame, mass, local in self.layout.legs[side]:
-                origin, rot = frames[frame]
-                moment = moment + mass * (origin + rot @ local)
+            lumps = self._lumps[side]
+            for frame, (origin, rot) in self.frames(side, q).items():
+                mass, first = lumps[frame]
+                moment = moment + mass * origin + rot @ first
         return moment / self.total_kg

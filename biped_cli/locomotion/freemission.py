@@ -79,6 +79,7 @@ class FreeMission:
         self.eyes = eyes
         self.touched = False
         self.timed_out = False
+        self.ticks = 0
         self.reach_m = config.vision.ball_radius_m + fc.stop_aim_m + g.ankle_to_toe_m
         self.ball_est: np.ndarray | None = None
         self.sightings: list = []
@@ -224,8 +225,13 @@ class FreeMission:
         return why is not None
 
     def _record(self, r) -> None:
-        """One row of ticks (no I/O); the film's frames."""
+        """Every ``walk.tick_decimation``-th physics step, one row of ticks (no I/O); the
+        film's frames; whether the ball is touched (every step)."""
         w, ctl = self.world, self.ctl
+        self.touched = self.touched or w.ball_touched()
+        self.ticks += 1
+        if (self.ticks - 1) % self.wc.tick_decimation:
+            return
         pos, rot, _, _ = w.base_state()
         roll, pitch, yaw = (math.degrees(a) for a in tilt(rot))
         com, _ = w.com()
@@ -238,7 +244,6 @@ class FreeMission:
         if ctl.stage == "walk":
             rec.min_zmp_margin_m = min(rec.min_zmp_margin_m, margin)
             rec.max_tilt_deg = max(rec.max_tilt_deg, abs(roll), abs(pitch))
-        self.touched = self.touched or w.ball_touched()
         ball = w.ball_position()
         bx, by = (np.nan, np.nan) if ball is None else (ball[0], ball[1])
         q = w.joint_angles_rad()

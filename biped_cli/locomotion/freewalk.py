@@ -38,6 +38,9 @@ from biped_cli.locomotion.lipm import PreviewAxis, omega, preview_gains
 PLAN_STEPS = 8  # landings planned ahead (the preview needs about three)
 ADJUST_UNTIL = 0.8  # the landing may move until this fraction of the swing
 MIN_WIDTH_M = 0.15  # an adjusted landing stays this far beside the stance ankle
+ADJUST_STEP_M = 0.002  # the landing (and the ZMP reference) move only by more than this
+ADJUST_EVERY = 4  # the adjustment is recomputed every this many control periods
+ADJUST_FILTER = 0.5  # low-pass weight of a new adjustment
 HORIZON_S = 8.0  # length of the ZMP reference built at each touchdown (s)
 
 
@@ -87,6 +90,8 @@ class FreeWalker:
         self.t_step = 0.0
         self.adjusted = 0.0
         self.nominal: fs.Footstep | None = None
+        self.delta = np.zeros(2)
+        self.ticks = 0
         self.first = True
         self.legs_cmd = {s: (0.0,) * 6 for s in ("left", "right")}
         self.events: list[StepEvent] = []
@@ -191,9 +196,10 @@ class FreeWalker:
         before = self.t_step
         self.t_step += self.dt
         if before < c.double_support_s <= self.t_step and self.landings:
-            self.nominal = self.landings[0]
+            self.nominal, self.delta = self.landings[0], np.zeros(2)
         swing_s = (self.t_step - c.double_support_s) / c.single_support_s
-        if 0.0 <= swing_s < ADJUST_UNTIL and self.landings:
+        self.ticks += 1
+        if 0.0 <= swing_s < ADJUST_UNTIL and self.landings and self.ticks % ADJUST_EVERY == 0:
             self._adjust_landing(c.single_support_s * (1.0 - swing_s))
         if self.t_step >= self.timing.step_s - 1e-9 and self.landings:
             planned = self.landings[0]
@@ -214,14 +220,21 @@ class FreeWalker:
         pat = np.array([[ax.position, ax.velocity] for ax in self.axes])
         xi_pat = pat[:, 0] + pat[:, 1] / self.omega
         xi_est = self.est.com[:2] + self.est.vel[:2] / self.omega
-        delta = c.step_adjust_gain * math.exp(self.omega * remaining_s) * (xi_est - xi_pat)
+        err = xi_est - xi_pat
+        size = float(np.linalg.norm(err))
+        # a dead band: the estimate trails the pattern a little at every step, which is no
+        # push to catch (without it the steps shorten and the walk slows)
+        err = err * max(0.0, size - c.adjust_deadband_m) / size if size > 0 else err
+        raw = c.step_adjust_gain * math.exp(self.omega * remaining_s) * err
+        self.delta = self.delta + ADJUST_FILTER * (raw - self.delta)  # the estimate is noisy
+        delta = self.delta.copy()
         norm = float(np.linalg.norm(delta))
         if norm > c.max_adjust_m:
             delta *= c.max_adjust_m / norm
         land = fs.keep_apart(self.est.feet[self.support], fs.Footstep(
             self.nominal.side, self.nominal.x + float(delta[0]),
             self.nominal.y + float(delta[1]), self.nominal.yaw), MIN_WIDTH_M)
-        if abs(land.x - self.landings[0].x) + abs(land.y - self.landings[0].y) < 1e-4:
+        if abs(land.x - self.landings[0].x) + abs(land.y - self.landings[0].y) < ADJUST_STEP_M:
             return
         rest = [] if self.target is None else fs.plan(land, self.target, self.lim,
                                                       PLAN_STEPS - 1)

@@ -65,12 +65,13 @@ def write_workbook(path: Path, result: FreeWalkResult, label: dict) -> None:
         wb.save(tmp)
 
 
-def write_ticks(path: Path, result: FreeWalkResult, every: int) -> None:
-    """ticks.csv: every ``every``-th physics step; the stage by name; no comment lines."""
+def write_ticks(path: Path, result: FreeWalkResult) -> None:
+    """ticks.csv: the recorded physics steps (every ``walk.tick_decimation``-th); the stage by
+    name; no comment lines."""
     names = list(result.ticks)
     lines = [",".join(["stage"] + names)]
-    cols = [result.ticks[n][::every] for n in names]
-    for stage, row in zip(result.stages[::every], zip(*cols)):
+    cols = [result.ticks[n] for n in names]
+    for stage, row in zip(result.stages, zip(*cols)):
         lines.append(",".join([stage] + [f"{v:.6g}" for v in row]))
     write_text(path, "\n".join(lines) + "\n")
 
@@ -155,12 +156,12 @@ def plot_zmp(path: Path, result: FreeWalkResult, label: dict) -> None:
 
 
 def write_free_outputs(folder: Path, result: FreeWalkResult, label: dict, ball_xy,
-                       radius_m: float, every: int, fps: float) -> None:
+                       radius_m: float, fps: float) -> None:
     """All of a free walk's files into ``folder``."""
     film_label = {"guide": label["guide"], "trajectory": f"free walker ({label['robot']})"}
     write_film(folder / WALK_GIF, result.film, film_label, fps)
     write_workbook(folder / WALK_XLSX, result, label)
-    write_ticks(folder / TICKS_CSV, result, every)
+    write_ticks(folder / TICKS_CSV, result)
     plot_progress(folder / PLOTS[0], result, label, radius_m)
     plot_footprints(folder / PLOTS[1], result, label, ball_xy, radius_m)
     plot_zmp(folder / PLOTS[2], result, label)
