@@ -99,3 +99,16 @@ def test_push_and_guide_need_the_right_robot(cli, tmp_path):
     code, _, err = _walk(cli, tmp_path, "--ball", "1.5", "0", "--guide", "sagittal")
     assert code == 2 and "biped12 balances itself" in err
     assert not list(tmp_path.glob("walk-*"))
+
+
+def test_the_report_shows_the_free_walk(walked, tmp_path):
+    """The chapter-8 section reads the free walk back (a record of its own schema)."""
+    from biped_cli.report.doc import Table
+    from biped_cli.report.walk import walk_blocks
+
+    _, folder, info = walked
+    damaged: list = []
+    blocks = walk_blocks(folder.parent, tmp_path, damaged)
+    assert damaged == []
+    (table,) = [b for b in blocks if isinstance(b, Table)]
+    assert table.rows[0][:3] == ("1", "1", "0") and "beyond the thesis" in table.caption

@@ -56,8 +56,9 @@ class FreeWalkConfig:
     adjust_deadband_m: float = _f(0.02, "capture-point errors up to this size (m) move no "
                                   "landing", lo=0.0, hi=0.2)
     max_adjust_m: float = _f(0.08, "largest step adjustment (m)", lo=0.0, hi=0.25)
-    replan_blend: float = _f(0.5, "at each touchdown the pattern's CoM state moves this "
-                             "fraction of the way to the estimated one", lo=0.0, hi=1.0)
+    replan_blend: float = _f(0.0, "at each touchdown the pattern's CoM state moves this "
+                             "fraction of the way to the estimated one (off: measured worse, "
+                             "the CoM servo turns the jump into a kick)", lo=0.0, hi=1.0)
     position_gain: float = _f(0.6, "motor position gain (stiff position control)", lo=0.01,
                               hi=2.0)
     velocity_gain: float = _f(1.0, "motor velocity gain", lo=0.0, hi=2.0)

@@ -51,8 +51,33 @@ def load_walks(results: Path, damaged: list | None = None) -> list[dict]:
 
 
 def has_walks(results: Path) -> bool:
-    """True when ``results`` holds a walk the chapter-8 section reports (sagittal guide)."""
-    return any(w.get("guide") == "sagittal" for w in load_walks(results))
+    """True when ``results`` holds a walk the chapter-8 section reports (the guided thesis
+    walk, or the free walk)."""
+    return any(w.get("guide") == "sagittal" or _free(w) for w in load_walks(results))
+
+
+def _free(walk: dict) -> bool:
+    return walk.get("robot") == "biped12"
+
+
+def _free_table(walks: list[dict], band) -> Table:
+    """The free walks (biped12, no guide): what the guided thesis walk cannot show."""
+    walked = [r for r in walks if r.get("strides")]
+    ok = [r for r in walked if r["outcome"] == "reached"]
+    gaps = np.array([r["stop_gap_m"] for r in ok])
+    heading = [abs(r["heading_error_deg"]) for r in ok]
+    pushed = [r for r in walks if r.get("push")]
+    row = (str(len(walks)), str(len(ok)), str(sum(r.get("falls", 0) for r in walks)),
+           f"{int(np.sum((gaps >= band[0]) & (gaps <= band[1])))}/{len(walked)}",
+           f"{fmt(gaps.mean())} ± {fmt(gaps.std())}" if gaps.size else "–",
+           fmt(float(np.median(heading))) if heading else "–",
+           fmt(float(np.mean([r["speed_mps"] for r in walked]))) if walked else "–",
+           f"{sum(r['outcome'] == 'reached' for r in pushed)}/{len(pushed)}")
+    return Table(("walks", "reached", "falls", "gap in band", "gap (m)",
+                  "median |heading error| (deg)", "mean speed (m/s)", "pushed: reached"),
+                 (row,), "The free walk (robot biped12: 12 DOF with ankle roll, beyond the "
+                 "thesis; no guide, it balances itself and turns; noisy sensors; range from "
+                 "the depth buffer, an idealised sensor).")
 
 
 def _row(kind: str, runs: list[dict], band) -> tuple[str, ...]:
@@ -115,9 +140,14 @@ def _verdicts(tables: list[dict], band) -> Table:
 def walk_blocks(results: Path, out: Path, damaged: list | None = None) -> list[Block]:
     """The chapter-8 section, or nothing when there are no walks under ``results`` (damaged
     walk folders are appended to ``damaged``)."""
-    walks = [w for w in load_walks(results, damaged) if w.get("guide") == "sagittal"]
+    loaded = load_walks(results, damaged)
+    walks = [w for w in loaded if w.get("guide") == "sagittal"]
+    free = [w for w in loaded if _free(w)]
     if not walks:
-        return []
+        if not free:
+            return []
+        band = tuple(free[0].get("stop_band_m", (0.05, 0.30)))
+        return [Heading("Chapter 8: the walk to the ball"), _free_table(free, band)]
     band = tuple(walks[0].get("stop_band_m", (0.05, 0.30)))
     tables = [w for w in walks if w["trajectory"] == "tables"]
     header = ("trajectory", "walks", "reached", "falls", "gap in band", "gap (m)",
@@ -135,4 +165,4 @@ def walk_blocks(results: Path, out: Path, damaged: list | None = None) -> list[B
         Table(header, rows, "Tables against the continuous gait: the tables' strides are the "
               "gait quantised to the thesis grids, so what they add is measured here."),
         _figure(walks, out, band),
-    ]
+    ] + ([_free_table(free, band)] if free else [])

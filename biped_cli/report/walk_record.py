@@ -25,6 +25,7 @@ MAX_LOOKS = 100_000
 _BAND = next(f.metadata["range"] for f in dataclasses.fields(WalkConfig)
              if f.name == "stop_band_m")
 
+FREE = "free walker"  # the trajectory of a free walk (walk.robot biped12)
 # key: (lowest, highest) of a number every walked record has
 _WALKED = {
     "stop_gap_m": (-MAX_BALL_M, MAX_BALL_M),
@@ -34,6 +35,10 @@ _WALKED = {
     "reference_jerk_deg_s3": (0.0, 1e12),
     "ball_moved_m": (0.0, MAX_BALL_M),
 }
+# a free walk has no reference trajectory to track; it has a heading to end on
+_FREE_WALKED = {**{k: v for k, v in _WALKED.items()
+                   if k not in ("tracking_rms_deg", "reference_jerk_deg_s3")},
+                "heading_error_deg": (-180.0, 180.0)}
 
 
 def _number(v: object) -> float | None:
@@ -60,7 +65,9 @@ def _pair(v: object) -> tuple[float, float] | None:
 
 def _head(info: dict) -> str | None:
     """Faults of the keys every walk record has."""
-    choices = {"outcome": OUTCOMES, "trajectory": TRAJECTORIES, "guide": GUIDES}
+    free = info.get("robot") == "biped12"
+    choices = {"outcome": OUTCOMES, "trajectory": (FREE,) if free else TRAJECTORIES,
+               "guide": ("none",) if free else GUIDES}
     for key, allowed in choices.items():
         if info.get(key) not in allowed:
             return f"{key!r} is {info.get(key)!r}, not one of {', '.join(allowed)}"
@@ -79,7 +86,7 @@ def _head(info: dict) -> str | None:
 
 def _walked(info: dict) -> str | None:
     """Faults of the figures a walk that took steps has."""
-    for key, (lo, hi) in _WALKED.items():
+    for key, (lo, hi) in (_FREE_WALKED if info.get("robot") == "biped12" else _WALKED).items():
         v = _number(info.get(key))
         if v is None or not lo <= v <= hi:
             return f"{key!r} is not a finite number in [{lo:g}, {hi:g}]"
