@@ -6,6 +6,7 @@ from openpyxl import load_workbook
 
 from biped_cli.envs import make_env
 from biped_cli.learning.runner import Rngs, learn
+from biped_cli.outputs import sheets
 from biped_cli.outputs.workbooks import (
     GRAPH_HEADERS,
     INTERMEDIATE_HEADERS,
@@ -123,6 +124,14 @@ def _shown(v) -> str:
     return f"{v:.10g}" if isinstance(v, float) else str(v)
 
 
+def _width(ws, column: int) -> float | None:
+    """The width of 1-based ``column``: a <col> element may span several equal columns."""
+    for dim in ws.column_dimensions.values():
+        if dim.min is not None and dim.min <= column <= dim.max:
+            return dim.width
+    return None
+
+
 @pytest.mark.parametrize("kind", ["Intermediate", "Final", "Graph"])
 def test_sheets_print_readably(written, kind):
     """Header row frozen; every used column at least as wide as its header and its values."""
@@ -135,8 +144,8 @@ def test_sheets_print_readably(written, kind):
             shown = [_shown(c.value) for c in col if c.value is not None]
             if shown:
                 longest = max(len(t) for t in shown)
-                width = ws.column_dimensions[letter].width
-                assert width >= min(longest, 38), (kind, letter, width, longest)
+                width = _width(ws, col[0].column)
+                assert width is not None and width >= min(longest, 38), (kind, letter, width)
 
 
 @pytest.mark.parametrize(
@@ -149,3 +158,37 @@ def test_time_headers_state_their_unit(written, kind, header):
     cell = next(c for c in ws[1] if c.value == header)
     assert cell.comment is not None and cell.comment.text == UNIT_NOTES[header]
     assert cell.comment.text.startswith(f"Unit: {TIME_UNIT}.")
+
+
+def test_final_sheets_print_landscape_one_page_wide(written):
+    """A Final sheet is too wide for portrait: landscape, fitted to width, header repeated."""
+    _, paths = written
+    wb = load_workbook(paths["Final"])
+    for ws in (wb.worksheets[0], wb.worksheets[-1]):
+        setup = ws.page_setup
+        assert setup.orientation == "landscape"
+        assert ws.sheet_properties.pageSetUpPr.fitToPage
+        assert setup.fitToWidth in (None, 1) and setup.fitToHeight == 0  # None: 1, the default
+        assert ws.print_title_rows == "$1:$1"
+    graph = load_workbook(paths["Graph"]).worksheets[0]
+    assert graph.page_setup.orientation is None  # five columns print portrait
+
+
+def _contents(path):
+    def cells(ws):
+        return [[(c.value, c.comment and c.comment.text) for c in row] for row in ws.iter_rows()]
+
+    wb = load_workbook(path)
+    return [
+        (ws.title, ws.freeze_panes, [_width(ws, c) for c in range(1, ws.max_column + 1)], cells(ws))
+        for ws in wb.worksheets
+    ]
+
+
+def test_big_workbooks_stream_rows_and_read_the_same(written, tmp_path, monkeypatch):
+    """Past IN_MEMORY_CELLS a workbook is streamed row by row; its contents do not change."""
+    rec, paths = written
+    monkeypatch.setattr(sheets, "IN_MEMORY_CELLS", -1)
+    streamed = write_all(rec, tmp_path, "hip", "learning", N, (0, 1))
+    for kind, path in paths.items():
+        assert _contents(streamed[kind]) == _contents(path), kind

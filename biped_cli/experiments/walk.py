@@ -167,7 +167,7 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
         label = {"guide": w.guide, "trajectory": w.trajectory, "phase": info["phase"]}
         if result is not None:
             write_walk_outputs(tmp, result, label, xy, config.vision.ball_radius_m,
-                               result.foot_m, w.tick_decimation, w.gif_fps)
+                               result.foot_m, w.tick_decimation, w.gif_fps, w.stop_band_m)
         timings["outputs_s"] = time.perf_counter() - t0
         write_metadata(tmp, config, req.command, {
             "started": started, "finished": now(), **info,

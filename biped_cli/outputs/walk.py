@@ -10,12 +10,10 @@ import math
 from pathlib import Path
 
 import numpy as np
-from matplotlib.figure import Figure
-from openpyxl import Workbook
 
-from biped_cli.atomic import atomic_path, write_text
+from biped_cli.atomic import write_text
 from biped_cli.locomotion.records import TICK_FIELDS, WalkResult
-from biped_cli.outputs.plots import save_figure
+from biped_cli.outputs.sheets import add_sheet, workbook
 from biped_cli.outputs.walk_film import WALK_GIF, write_film
 
 WALK_XLSX, TICKS_CSV = "Walk.xlsx", "ticks.csv"
@@ -25,6 +23,7 @@ STRIDE_HEADERS = (
     "Estimated Distance to Ball (m)", "True Distance to Ball (m)", "Ball Found",
     "Min ZMP Margin (m)", "Max Torso Pitch (deg)", "Fell",
 )  # fmt: skip
+RUN_HEADERS = ("Quantity", "Value")
 
 
 def _num(v: float) -> float | None:
@@ -32,26 +31,32 @@ def _num(v: float) -> float | None:
     return None if v is None or not math.isfinite(v) else round(float(v), 6)
 
 
-def write_workbook(path: Path, result: WalkResult, label: dict) -> None:
-    """Walk.xlsx: a 'Strides' sheet (a row per stride) and a 'Run' sheet (outcome, labels)."""
-    wb = Workbook()
-    ws = wb.active
-    ws.title = "Strides"
-    ws.append(list(STRIDE_HEADERS))
-    for s in result.strides:
-        ws.append([s.stride, s.leg, _num(s.start_s), _num(s.end_s), _num(s.torso_x_m),
-                   _num(s.step_m), _num(s.est_distance_m), _num(s.true_distance_m),
-                   s.ball_found, _num(s.min_zmp_margin_m), _num(s.max_pitch_deg), s.fell])
-    run = wb.create_sheet("Run")
+def run_rows(result: WalkResult, label: dict, ball_xy=None,
+             stop_band_m: tuple[float, float] | None = None) -> list[list]:
+    """The Run sheet's rows: labels, where the ball was and the band, outcome, the kick."""
+    where = {} if ball_xy is None else {"ball_x_m": _num(ball_xy[0]), "ball_y_m": _num(ball_xy[1])}
+    band = {} if stop_band_m is None else {"stop_band_low_m": _num(stop_band_m[0]),
+                                           "stop_band_high_m": _num(stop_band_m[1])}
     kick = {} if result.kick is None else {
         "kick_touched": result.kick["touched"], "kick_roll_m": _num(result.kick["roll_m"]),
         "kick_fell": result.kick["fell"]}
-    for k, v in {**label, "outcome": result.outcome, "stop_gap_m": _num(result.stop_gap_m),
-                 "falls": result.falls, "strides": sum(not s.fell for s in result.strides),
-                 **kick}.items():
-        run.append([k, v])
-    with atomic_path(path) as tmp:
-        wb.save(tmp)
+    run = {**label, **where, **band, "outcome": result.outcome,
+           "stop_gap_m": _num(result.stop_gap_m), "ball_moved_m": _num(result.ball_moved_m),
+           "falls": result.falls, "strides": sum(not s.fell for s in result.strides), **kick}
+    return [[k, v] for k, v in run.items()]
+
+
+def write_workbook(path: Path, result: WalkResult, label: dict, ball_xy=None,
+                   stop_band_m: tuple[float, float] | None = None) -> None:
+    """Walk.xlsx: sheet Strides (a row per stride) and sheet Run (``run_rows``), each with
+    its header row frozen and its columns sized to their content."""
+    strides = [[s.stride, s.leg, _num(s.start_s), _num(s.end_s), _num(s.torso_x_m),
+                _num(s.step_m), _num(s.est_distance_m), _num(s.true_distance_m),
+                bool(s.ball_found), _num(s.min_zmp_margin_m), _num(s.max_pitch_deg), bool(s.fell)]
+               for s in result.strides]
+    with workbook(path, 12 * len(strides)) as wb:
+        add_sheet(wb, "Strides", STRIDE_HEADERS, strides)
+        add_sheet(wb, "Run", RUN_HEADERS, run_rows(result, label, ball_xy, stop_band_m))
 
 
 def write_ticks(path: Path, result: WalkResult, label: dict, every: int) -> None:
@@ -68,6 +73,10 @@ def _title(label: dict, what: str) -> str:
 
 def plot_progress(path: Path, result: WalkResult, label: dict) -> None:
     """Torso x (every step) and distance to the ball (estimated and true, per stride)."""
+    from matplotlib.figure import Figure
+
+    from biped_cli.outputs.plots import save_figure
+
     fig = Figure(figsize=(7.5, 4.2))
     ax = fig.add_subplot()
     ax.plot(result.ticks["t_s"], result.ticks["torso_x_m"], label="torso x (m)")
@@ -84,6 +93,10 @@ def plot_progress(path: Path, result: WalkResult, label: dict) -> None:
 
 def plot_joints(path: Path, result: WalkResult, label: dict) -> None:
     """Commanded vs measured angle of each pitch joint of both legs."""
+    from matplotlib.figure import Figure
+
+    from biped_cli.outputs.plots import save_figure
+
     fig = Figure(figsize=(10, 7))
     t = result.ticks["t_s"]
     names = [f"{s}_{j}" for s in ("left", "right") for j in ("hip_pitch", "knee_pitch",
@@ -104,6 +117,10 @@ def plot_joints(path: Path, result: WalkResult, label: dict) -> None:
 def plot_footprints(path: Path, result: WalkResult, label: dict, ball_xy, radius_m: float,
                     foot_m: tuple[float, float]) -> None:
     """Top view: where each foot landed (sole outlines) and the ball."""
+    from matplotlib.figure import Figure
+
+    from biped_cli.outputs.plots import save_figure
+
     fig = Figure(figsize=(7.5, 3.5))
     ax = fig.add_subplot()
     ahead, behind = foot_m
@@ -133,10 +150,11 @@ def _rect(x, y, w, h, colour):
 
 
 def write_walk_outputs(folder: Path, result: WalkResult, label: dict, ball_xy, radius_m: float,
-                       foot_m: tuple[float, float], every: int, fps: float = 5.0) -> None:
-    """All of a walk's files into ``folder``."""
+                       foot_m: tuple[float, float], every: int, fps: float = 5.0,
+                       stop_band_m: tuple[float, float] | None = None) -> None:
+    """All of a walk's files into ``folder`` (matplotlib is imported here, for the plots)."""
     write_film(folder / WALK_GIF, result.film, label, fps)
-    write_workbook(folder / WALK_XLSX, result, label)
+    write_workbook(folder / WALK_XLSX, result, label, ball_xy, stop_band_m)
     write_ticks(folder / TICKS_CSV, result, label, every)
     plot_progress(folder / PLOTS[0], result, label)
     plot_joints(folder / PLOTS[1], result, label)

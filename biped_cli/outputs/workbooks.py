@@ -8,7 +8,9 @@
 States are angles in degrees. The thesis's headers are kept exactly; the unit of each time
 column is stated once, as a comment on its header cell (``UNIT_NOTES``, the README's units table),
 and the plots of the same numbers use the same unit (``TIME_UNIT``). Every sheet has its columns
-sized to their content and its header row frozen, so it prints and scrolls readably. The MATLAB
+sized to their content and its header row frozen, so it prints and scrolls readably; the Final
+sheets (46 columns for the hip) print landscape, one page wide, their header on every page.
+The files are written by ``outputs.sheets`` (xlsxwriter, constant memory). The MATLAB
 code leaks rows of longer earlier episodes into later sheets and once averages the wrong
 variable; those slips are not reproduced.
 """
@@ -18,14 +20,10 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from openpyxl import Workbook
-from openpyxl.cell import WriteOnlyCell
-from openpyxl.comments import Comment
-from openpyxl.utils import get_column_letter
 
-from biped_cli.atomic import atomic_path
 from biped_cli.learning.columns import PHYSICS_COLUMNS
 from biped_cli.learning.records import RunRecords
+from biped_cli.outputs.sheets import add_sheet, workbook
 
 INTERMEDIATE_HEADERS = (
     "Random Number", "Current Action", "Current State", "Next State",
@@ -50,7 +48,6 @@ UNIT_NOTES = {
     "Total Time": f"Unit: {TIME_UNIT}. Wall-clock time of the episode's counted steps "
     "(our Python loop, not MATLAB's).",
 }
-WIDTH_MIN, WIDTH_MAX = 6, 40  # characters; long texts wrap no further than this
 
 
 def final_headers(n_states: int, n_actions: int) -> list[str]:
@@ -74,11 +71,6 @@ def workbook_names(joint: str, phase: str, strides: int) -> dict[str, str]:
     return {kind: f"{kind}_{tail}" for kind in ("Intermediate", "Final", "Graph")}
 
 
-def _save(wb: Workbook, path: Path) -> None:
-    with atomic_path(path) as tmp:
-        wb.save(tmp)
-
-
 def _num(v):
     """A cell value: numpy scalars as Python numbers, NaN as an empty cell."""
     if isinstance(v, np.generic):
@@ -90,46 +82,6 @@ def _num(v):
 
 def _floats(values) -> list:
     return [_num(v) for v in values]
-
-
-def _text(v) -> str:
-    """How wide a cell's value shows: floats as Excel's General format, ~10 digits."""
-    if v is None:
-        return ""
-    return f"{v:.10g}" if isinstance(v, float) else str(v)
-
-
-def _layout(ws, rows: list[list]) -> None:
-    """Freeze the header row and size every column to its content (call before any append)."""
-    ws.freeze_panes = "A2"
-    widths: dict[int, int] = {}
-    for row in rows:
-        for i, v in enumerate(row):
-            widths[i] = max(widths.get(i, 0), len(_text(v)))
-    for i, w in widths.items():
-        ws.column_dimensions[get_column_letter(i + 1)].width = min(
-            WIDTH_MAX, max(WIDTH_MIN, w + 2)
-        )
-
-
-def _header(ws, headers: list[str]) -> list:
-    """The header row, with the unit note on each time column's cell."""
-    cells = []
-    for h in headers:
-        cell = WriteOnlyCell(ws, value=h)
-        if h in UNIT_NOTES:
-            cell.comment = Comment(UNIT_NOTES[h], "biped")
-        cells.append(cell)
-    return cells
-
-
-def _sheet(wb: Workbook, title: str, headers: list[str], rows: list[list]) -> None:
-    """One sheet: header row (frozen, with unit notes), then ``rows``; columns fitted."""
-    ws = wb.create_sheet(title)
-    _layout(ws, [headers, *rows])
-    ws.append(_header(ws, headers))
-    for row in rows:
-        ws.append(row)
 
 
 def write_intermediate(records: RunRecords, path: Path) -> None:
@@ -152,10 +104,9 @@ def write_intermediate(records: RunRecords, path: Path) -> None:
     by_episode = {
         ep: g[cols].to_numpy(dtype=object).tolist() for ep, g in counted.groupby("episode")
     }
-    wb = Workbook(write_only=True)
-    for ep in records.episodes["episode"]:
-        _sheet(wb, sheet_name(int(ep)), headers, [_floats(r) for r in by_episode.get(ep, [])])
-    _save(wb, path)
+    with workbook(path, len(counted) * len(cols)) as wb:
+        for ep in records.episodes["episode"]:
+            add_sheet(wb, sheet_name(int(ep)), headers, by_episode.get(ep, []), UNIT_NOTES)
 
 
 def _moves(g) -> list[list]:
@@ -173,29 +124,27 @@ def _moves(g) -> list[list]:
     return rows
 
 
+def _final_table(ep, table: np.ndarray, action_values: np.ndarray) -> list[list]:
+    """A Final sheet's table: the episode's figures, Q, its row maxima, the greedy actions."""
+    best = table.max(axis=1).tolist()
+    greedy = action_values[np.argmax(table, axis=1)].tolist()
+    figures = _floats([int(ep.iterations), ep.mean_random, ep.total_reward, ep.total_time_s])
+    rows = [figures + table[0].tolist() + [best[0]] + [int(a) for a in greedy]]
+    rows += [[None] * 4 + q + [c] for q, c in zip(table[1:].tolist(), best[1:])]
+    return rows
+
+
 def write_final(records: RunRecords, path: Path, actions: tuple[int, ...]) -> None:
-    """One sheet per episode in the thesis layout (digest §5)."""
+    """One sheet per episode in the thesis layout (digest §5), printed landscape, page-wide."""
     steps, episodes, q = records.steps, records.episodes, records.q
-    n_states, n_actions = q.shape[1], q.shape[2]
-    headers = final_headers(n_states, n_actions)
+    headers = final_headers(q.shape[1], q.shape[2])
     action_values = np.asarray(actions)
     groups = dict(tuple(steps.groupby("episode")))
-    wb = Workbook(write_only=True)
-    for i, ep in enumerate(episodes.itertuples(index=False)):
-        table = q[i]
-        best = table.max(axis=1)
-        greedy = action_values[np.argmax(table, axis=1)]
-        rows = []
-        for s in range(n_states):
-            head = (
-                _floats([int(ep.iterations), ep.mean_random, ep.total_reward, ep.total_time_s])
-                if s == 0
-                else [None] * 4
-            )
-            tail = [int(a) for a in greedy] if s == 0 else []
-            rows.append(head + table[s].tolist() + [float(best[s])] + tail)
-        _sheet(wb, sheet_name(int(ep.episode)), headers, rows + _moves(groups.get(ep.episode)))
-    _save(wb, path)
+    cells = q.shape[0] * q.shape[1] * (q.shape[2] + 2) + 3 * len(steps)
+    with workbook(path, cells) as wb:
+        for i, ep in enumerate(episodes.itertuples(index=False)):
+            rows = _final_table(ep, q[i], action_values) + _moves(groups.get(ep.episode))
+            add_sheet(wb, sheet_name(int(ep.episode)), headers, rows, UNIT_NOTES, wide=True)
 
 
 def write_graph(records: RunRecords, path: Path) -> None:
@@ -205,9 +154,8 @@ def write_graph(records: RunRecords, path: Path) -> None:
         _floats([int(e), int(n), *rest])
         for e, n, *rest in records.episodes[cols].itertuples(index=False)
     ]
-    wb = Workbook(write_only=True)
-    _sheet(wb, "Graph", list(GRAPH_HEADERS), rows)
-    _save(wb, path)
+    with workbook(path, len(rows) * len(cols)) as wb:
+        add_sheet(wb, "Graph", list(GRAPH_HEADERS), rows, UNIT_NOTES)
 
 
 def write_all(
