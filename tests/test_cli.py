@@ -6,7 +6,7 @@ import os
 import pytest
 from conftest import ROOT
 
-from biped_cli.experiments import single as experiment
+from biped_cli.outputs import plots
 
 
 def only_folder(results):
@@ -175,7 +175,7 @@ def test_interrupt_leaves_no_partial_outputs(cli, tmp_path, monkeypatch):
     def interrupted(*a, **k):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(experiment, "write_plots", interrupted)
+    monkeypatch.setattr(plots, "write_plots", interrupted)  # imported by the run when it writes
     code, _, err = cli(
         "learn", "--joint", "hip", "--strides", "3", "--results", res, "-q", "--backend", "grid"
     )

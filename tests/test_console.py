@@ -6,7 +6,8 @@ from rich.console import Console
 from rich.progress import Progress, TimeElapsedColumn, TimeRemainingColumn
 
 from biped_cli.cli import console
-from biped_cli.cli.console import RateColumn, columns, progress_bar
+from biped_cli.cli.bars import RateColumn, columns
+from biped_cli.cli.console import progress_bar
 
 
 def test_bar_shows_rate_elapsed_and_remaining():

@@ -1,49 +1,34 @@
-"""The console: stdout for results, stderr for messages and rich progress bars."""
+"""The console: stdout for results, stderr for messages and rich progress bars (``bars``).
+
+rich is imported at the first message or bar, not with the commands.
+"""
 
 from __future__ import annotations
 
 from contextlib import contextmanager
 
-from rich.console import Console
-from rich.progress import (
-    BarColumn,
-    MofNCompleteColumn,
-    Progress,
-    ProgressColumn,
-    Task,
-    TextColumn,
-    TimeElapsedColumn,
-    TimeRemainingColumn,
-)
-from rich.text import Text
 
-err = Console(stderr=True)
-out = Console(soft_wrap=True)
+class _Console:
+    """A rich Console made at its first use: ``biped --help`` never imports rich."""
 
+    def __init__(self, **options) -> None:
+        self._options = options
+        self._console = None
 
-class RateColumn(ProgressColumn):
-    """Items per second (or seconds per item when slower than one a second)."""
+    def rich(self):
+        """The rich Console itself."""
+        if self._console is None:
+            from rich.console import Console
 
-    def render(self, task: Task) -> Text:
-        speed = task.finished_speed or task.speed
-        unit = task.fields.get("unit", "it")
-        if not speed:
-            return Text(f"-- {unit}/s", style="progress.data.speed")
-        shown = f"{speed:.1f} {unit}/s" if speed >= 1 else f"{1 / speed:.1f} s/{unit}"
-        return Text(shown, style="progress.data.speed")
+            self._console = Console(**self._options)
+        return self._console
+
+    def __getattr__(self, name: str):
+        return getattr(self.rich(), name)
 
 
-def columns() -> tuple[ProgressColumn, ...]:
-    """What a bar shows: label, bar, done/total, rate, time elapsed and time left."""
-    return (
-        TextColumn("[bold]{task.description}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        RateColumn(),
-        TimeElapsedColumn(),
-        TextColumn("left"),
-        TimeRemainingColumn(),
-    )
+err = _Console(stderr=True)
+out = _Console(soft_wrap=True)
 
 
 @contextmanager
@@ -57,7 +42,12 @@ def progress_bar(total: int | None, label: str, quiet: bool, unit: str = "it"):
     if quiet or not err.is_terminal:
         yield None
         return
-    bar = Progress(*columns(), console=err, transient=True)
+    from rich.progress import Progress
+
+    from biped_cli.cli.bars import columns
+
+    term = err.rich() if isinstance(err, _Console) else err  # a test may put its own Console
+    bar = Progress(*columns(), console=term, transient=True)
     task = bar.add_task(label, total=total, unit=unit)
 
     def update(

@@ -14,7 +14,6 @@ from pathlib import Path
 
 from biped_cli.config import Config
 from biped_cli.config.vision import VisionConfig
-from biped_cli.experiments.dispatch import has_table, run
 
 AUTO = "auto"
 
@@ -92,6 +91,8 @@ def run_in_scenario(config: Config, req, progress=None, ball_xy=None, rotation_d
     An execution run in a scenario never seen before learns it from scratch first (thesis
     9.4.3). Returns (sighting or None, outcomes in the order they ran).
     """
+    from biped_cli.experiments.dispatch import has_table, run  # the learning stack, when run
+
     if config.run.scenario != AUTO:
         return None, [run(config, req, progress)]
     seen = sight(config, req.results, ball_xy, rotation_deg)

@@ -21,9 +21,6 @@ from biped_cli.experiments.runfolder import ensure_writable, now, run_name, writ
 from biped_cli.learning.records import RunRecords
 from biped_cli.learning.runner import Progress, Rngs, execute, learn
 from biped_cli.learning.store import Key, LookupStore
-from biped_cli.outputs.physics_plot import write_physics_plot
-from biped_cli.outputs.plots import write_plots
-from biped_cli.outputs.workbooks import write_all
 
 
 def store_key(config: Config, joint: str, leg: str | None = None) -> Key:
@@ -81,6 +78,11 @@ def write_outputs(
     workbooks: bool = True,
 ) -> dict[str, float]:
     """Records, and optionally the three workbooks and plots, into ``folder``; timings."""
+    # xlsxwriter and matplotlib only for a run that writes them (sweeps and studies do not)
+    from biped_cli.outputs.physics_plot import write_physics_plot
+    from biped_cli.outputs.plots import write_plots
+    from biped_cli.outputs.workbooks import write_all
+
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     records.save(folder)

@@ -32,7 +32,6 @@ from biped_cli.errors import (
     UnreachableError,
     WalkFellError,
 )
-from biped_cli.experiments.detection import load_reference
 from biped_cli.experiments.runfolder import ensure_writable, now, write_metadata
 from biped_cli.experiments.scenario import sight, with_scenario
 from biped_cli.locomotion import metrics
@@ -158,6 +157,8 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
             n = story["reused"] if verb == "reused" else story["learned"]
             say(f"tables: {verb} {n} segment tables ({story['phase']} phase) in "
                 f"{story['seconds']:.2f} s")
+        from biped_cli.experiments.detection import load_reference  # OpenCV, when it looks
+
         result = walk(config, ref, xy, info["seen_ball_xy_m"][0], slip,
                       reference_bgr=load_reference(config.vision))
         timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s

@@ -3,6 +3,9 @@
 Every later output (workbooks, plots, the report) is rendered from these records. The timing
 columns (``dt_s``, ``time_s``, ``total_time_s``) are wall-clock measurements, like the thesis's
 tic/toc; everything else is a deterministic function of the seed and the configuration.
+
+pandas is imported where a table is built or read, not with the module: a walk that follows
+stored tables, and ``biped --help``, never load it.
 """
 
 from __future__ import annotations
@@ -13,9 +16,9 @@ import os
 import stat
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from biped_cli.errors import BipedError
 from biped_cli.learning.columns import (
@@ -26,6 +29,9 @@ from biped_cli.learning.columns import (
     STEPS_CSV,
     TIMING_COLUMNS,
 )
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = [
     "EPISODES_CSV", "QTABLES_CSV", "STEPS_CSV", "TIMING_COLUMNS", "DamagedRunError", "RunRecords",
@@ -68,6 +74,8 @@ def read_capped(path: Path, limit: int = MAX_RECORD_BYTES) -> bytes:
 
 def _read_csv(path: Path, **kwargs) -> pd.DataFrame:
     """A bounded CSV read; garbage, empty or non-UTF-8 content is a DamagedRunError."""
+    import pandas as pd
+
     data = read_capped(path)
     try:
         return pd.read_csv(io.BytesIO(data), **kwargs)
@@ -78,10 +86,12 @@ def _read_csv(path: Path, **kwargs) -> pd.DataFrame:
 
 def _numeric(df: pd.DataFrame, path: Path, columns) -> pd.DataFrame:
     """``df`` when ``columns`` are present and numeric, else a DamagedRunError."""
+    from pandas.api.types import is_numeric_dtype
+
     missing = [c for c in columns if c not in df.columns]
     if missing:
         raise DamagedRunError(f"{path}: no column {missing[0]!r}")
-    bad = [c for c in columns if not pd.api.types.is_numeric_dtype(df[c])]
+    bad = [c for c in columns if not is_numeric_dtype(df[c])]
     if bad:
         raise DamagedRunError(f"{path}: column {bad[0]!r} is not numeric")
     return df
@@ -108,6 +118,8 @@ class StepLog:
 
     def to_records(self) -> RunRecords:
         """Tables of steps, episodes and per-episode Q snapshots."""
+        import pandas as pd
+
         steps = pd.DataFrame(self.rows, columns=list(STEP_COLUMNS))
         steps.insert(1, "step", steps.groupby("episode").cumcount() + 1)
         at = steps.columns.get_loc("action_index")
@@ -130,6 +142,8 @@ class StepLog:
 
 def summarize(steps: pd.DataFrame) -> pd.DataFrame:
     """Per-episode figures of the Final/Graph workbooks, over counted steps (App. D)."""
+    import pandas as pd
+
     counted = steps[steps["counted"]]
     g = counted.groupby("episode")
     episodes = pd.DataFrame({"episode": sorted(steps["episode"].unique())}).set_index("episode")
@@ -157,6 +171,8 @@ class RunRecords:
 
     def save(self, folder: Path) -> None:
         """Write steps.csv, episodes.csv and q_tables.csv into ``folder``."""
+        import pandas as pd
+
         self.steps.to_csv(folder / STEPS_CSV, index=False)
         self.episodes.to_csv(folder / EPISODES_CSV, index=False)
         n_ep, n_s, n_a = self.q.shape
