@@ -1,14 +1,15 @@
 """The reference `bench_learn.py` measures `biped learn` against: a plain script doing the same job.
 
-    python benchmarks/learn_reference.py OUT_FOLDER [--strides 200] [--seed 0]
+    python benchmarks/learn_reference.py OUT_FOLDER [--strides 200] [--seed 0] [--in-memory]
 
 An independent pure-Python replica of the thesis's hip learning on its grid (App. D: 21 states
 from -45 to 45 deg, actions {0, 1}, stay limit 3, reward exp(-0.99 (goal - s)), alpha 0.99,
 gamma 0.9, epsilon 0.5 reset every episode and x0.98 per counted step, floor 1e-5, exploit in
 the last episode), then the three workbooks of the same shape written with xlsxwriter's
-defaults (a sheet per episode: Intermediate a row per counted step, Final the Q table and the
-move sequences; Graph a row per episode) and three matplotlib plots like the project's (same
-figure size and resolution). It imports nothing of the project. It prints the cells written.
+defaults, or with ``--in-memory`` in its fastest mode (a sheet per episode: Intermediate a row
+per counted step, Final the Q table and the move sequences; Graph a row per episode) and three
+matplotlib plots like the project's (same figure size and resolution). It imports nothing of
+the project. It prints the cells written.
 """
 
 from __future__ import annotations
@@ -74,18 +75,18 @@ def _sheet(wb, title: str, rows: list[list]) -> int:
     return cells
 
 
-def write_workbooks(out: Path, runs, tables) -> int:
+def write_workbooks(out: Path, runs, tables, options: dict) -> int:
     """The three workbooks; the number of cells written."""
     import xlsxwriter
 
     cells = 0
     head = ["Random Number", "Current Action", "Current State", "Next State", "Reward",
             "Epsilon", "Time", "Distance"]
-    wb = xlsxwriter.Workbook(str(out / "Intermediate.xlsx"))
+    wb = xlsxwriter.Workbook(str(out / "Intermediate.xlsx"), options)
     for ep, moves in enumerate(runs, 1):
         cells += _sheet(wb, f"Episode {ep}", [head] + [list(m[:8]) for m in moves if m[8]])
     wb.close()
-    wb = xlsxwriter.Workbook(str(out / "Final.xlsx"))
+    wb = xlsxwriter.Workbook(str(out / "Final.xlsx"), options)
     final_head = (["Iterations", "Mean Random", "Total Reward", "Total Time", "Q(:,1)", "Q(:,2)",
                    "C"] + [f"Action {k + 1}" for k in range(N_STATES)])
     for ep, (moves, q) in enumerate(zip(runs, tables), 1):
@@ -99,7 +100,7 @@ def write_workbooks(out: Path, runs, tables) -> int:
             rows += [[], [label, ""], [m[k] for m in moves]]
         cells += _sheet(wb, f"Episode {ep}", rows)
     wb.close()
-    wb = xlsxwriter.Workbook(str(out / "Graph.xlsx"))
+    wb = xlsxwriter.Workbook(str(out / "Graph.xlsx"), options)
     rows = [["Episodes", "Iterations", "Mean Random", "Total Rewards", "Total Time"]]
     for ep, moves in enumerate(runs, 1):
         counted = [m for m in moves if m[8]]
@@ -142,10 +143,11 @@ def main() -> None:
     ap.add_argument("out", type=Path)
     ap.add_argument("--strides", type=int, default=200)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--in-memory", action="store_true", help="xlsxwriter's in_memory mode")
     args = ap.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     runs, tables = learn(args.strides, args.seed)
-    cells = write_workbooks(args.out, runs, tables)
+    cells = write_workbooks(args.out, runs, tables, {"in_memory": args.in_memory})
     write_plots(args.out, runs)
     print(f"cells {cells}", file=sys.stderr)
 

@@ -25,6 +25,7 @@ PLOT_FILES = {
 
 
 DPI = 150  # print quality; the report also writes every figure as SVG
+PNG_OPTIONS = {"compress_level": 3}  # zlib level: a quarter faster than 6, files ~15 % bigger
 TYPICAL_PERCENTILES = (5, 95)
 TIME_SCALE_NOTE = (
     f"time in {TIME_UNIT} on a log axis limited to the {TYPICAL_PERCENTILES[0]}th-"
@@ -37,7 +38,7 @@ def save_figure(fig: Figure, path: Path, dpi: int = DPI, vector: bool = False) -
     """Render ``fig`` with Agg and write it atomically as PNG (and as SVG next to it)."""
     FigureCanvasAgg(fig)
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=dpi, bbox_inches="tight")
+        fig.savefig(tmp, format="png", dpi=dpi, bbox_inches="tight", pil_kwargs=PNG_OPTIONS)
     if vector:
         with atomic_path(path.with_suffix(".svg")) as tmp:
             fig.savefig(tmp, format="svg", bbox_inches="tight")

@@ -91,7 +91,7 @@ def add_sheet(wb: Workbook, title: str, headers: Sequence[str], rows: Sequence[S
 
 def write_rows(ws, rows: Iterable[Sequence], first_row: int = 0) -> None:
     """Write ``rows`` from ``first_row`` down: numbers, texts and booleans; None/NaN empty."""
-    number = ws.write_number
+    number = ws._write_number  # write_number less its A1-notation wrapper: the hot loop
     for r, row in enumerate(rows, first_row):
         for c, v in enumerate(row):
             kind = v.__class__
