@@ -1,23 +1,58 @@
 """Wall time of one walk to a ball 3 m ahead (its centre) through the whole mission
-(see, tables, walk, outputs), and its split.
+(see, tables, walk, outputs), its split, and the walk against a bare PyBullet loop.
 
 Run: python benchmarks/bench_walk.py
+
+The first walk learns the tables, the second reuses them (the case the README times). During
+the second, the time spent rendering (the side view for walk.gif, the torso camera's looks)
+and detecting is summed by wrapping those calls in this process. The reference
+(``walk_reference.py``) steps a bare guided loop on the same URDF for the same simulated time,
+with no camera; the ratio is the second walk's loop (looks and frames included) over it.
 """
 
 from __future__ import annotations
 
+import os
 import tempfile
 import time
+from collections import defaultdict
 from pathlib import Path
+
+from walk_reference import bare_walk
 
 from biped_cli.config import resolve
 from biped_cli.experiments.walk import WalkRequest, run_walk
+from biped_cli.sim import scene, walkworld
+from biped_cli.sim.model import resolve_urdf
+from biped_cli.vision import features
+
+SPENT: dict[str, float] = defaultdict(float)
+CALLS: dict[str, int] = defaultdict(int)
+
+
+def _timed(owner, name: str, label: str) -> None:
+    inner = getattr(owner, name)
+
+    def wrapper(*args, **kwargs):
+        t0 = time.perf_counter()
+        try:
+            return inner(*args, **kwargs)
+        finally:
+            SPENT[label] += time.perf_counter() - t0
+            CALLS[label] += 1
+
+    setattr(owner, name, wrapper)
 
 
 def main() -> None:
     cfg = resolve(None)
+    _timed(walkworld.WalkWorld, "render_side", "side view (walk.gif)")
+    _timed(scene.SceneRenderer, "render", "camera render")
+    _timed(features, "detect", "ball detection")
     tmp = Path(tempfile.mkdtemp())
     for label in ("first (learns the tables)", "again (reuses them)"):
+        SPENT.clear()
+        CALLS.clear()
         t0 = time.perf_counter()
         out = run_walk(cfg, WalkRequest((3.0, 0.0), tmp, tmp / "lookup.sqlite"))
         wall = time.perf_counter() - t0
@@ -25,7 +60,15 @@ def main() -> None:
         print(f"{label}: {wall:.2f} s wall; outcome {info['outcome']}, gap "
               f"{info['stop_gap_m']:.3f} m, {info['strides']} strides, phase {info['phase']}")
         print("  split: " + ", ".join(f"{k} {v:.2f}" for k, v in t.items()))
+        print("  inside: " + ", ".join(f"{k} {SPENT[k]:.2f} s ({CALLS[k]} calls)" for k in SPENT))
         print(f"  real-time factor of the walk: {t['simulated_s'] / t['walk_s']:.1f}")
+    phys = cfg.physics
+    bare, steps = bare_walk(resolve_urdf(phys.urdf), t["simulated_s"], phys.time_step_s,
+                            phys.solver_iterations)
+    print(f"bare PyBullet loop, same URDF, guide and {t['simulated_s']:.1f} simulated s "
+          f"({steps} steps), no camera: {bare:.2f} s")
+    print(f"walk loop / bare loop: {t['walk_s'] / bare:.2f} (target <= 1.5); load average "
+          f"{os.getloadavg()[0]:.2f} on 2 cores")
 
 
 if __name__ == "__main__":

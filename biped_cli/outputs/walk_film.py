@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from PIL import Image, ImageDraw
+from PIL import Image, ImageDraw, ImageFont
 
 from biped_cli.atomic import atomic_path
 
@@ -29,14 +29,19 @@ def write_film(path: Path, film: list, label: dict, fps: float) -> bool:
     if not film:
         return False
     h, w = film[0][1].shape[:2]
+    font = ImageFont.load_default()  # once: Pillow decodes its built-in font on every load
+    cameras: dict[int, Image.Image] = {}  # a look is shown until the next: resized once
     frames = []
     for t, side, camera in film:
         canvas = Image.new("RGB", (2 * w, h + CAPTION_PX), (255, 255, 255))
         canvas.paste(_panel(side, (w, h)), (0, CAPTION_PX))
-        canvas.paste(_panel(camera, (w, h)), (w, CAPTION_PX))
+        key = id(camera)
+        if key not in cameras:
+            cameras[key] = _panel(camera, (w, h))
+        canvas.paste(cameras[key], (w, CAPTION_PX))
         ImageDraw.Draw(canvas).text(
             (4, 3), f"t = {t:4.1f} s   side view | torso camera (last look)   guide "
-            f"{label['guide']}, trajectory {label['trajectory']}", fill=(0, 0, 0))
+            f"{label['guide']}, trajectory {label['trajectory']}", fill=(0, 0, 0), font=font)
         frames.append(canvas.quantize(colors=96, method=Image.Quantize.FASTOCTREE))
     with atomic_path(path) as tmp:
         frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:],
