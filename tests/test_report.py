@@ -50,16 +50,24 @@ FIGURES = (
 
 
 @pytest.fixture(scope="module")
-def report(tmp_path_factory):
-    """Two seeds of the grid at 25 and 200 strides, three of the forgetting study; the report."""
+def built(tmp_path_factory):
+    """Two seeds of the grid at 25 and 200 strides, three of the forgetting study; the report,
+    and the progress calls it made while it was written."""
     results = tmp_path_factory.mktemp("results")
     config = resolve(None, {"run": {"backend": "grid"}})
     opts = SweepOptions(
         results=results, seeds=2, forgetting_seeds=3, strides=(25, 200), workbooks="none", jobs=1
     )
     execute_plan(plan(config, opts), jobs=1)
-    outcome = build_report(results, results / "report", config)
-    return outcome
+    calls = []
+    outcome = build_report(results, results / "report", config,
+                           progress=lambda d, n: calls.append((d, n)))
+    return outcome, calls
+
+
+@pytest.fixture(scope="module")
+def report(built):
+    return built[0]
 
 
 def test_every_figure_is_a_valid_png(report):
@@ -209,12 +217,9 @@ def test_forgetting_tests_cover_every_pair_scenario_and_measure(report):
     assert "Significant differences:" in md and "Mann-Whitney" in md
 
 
-def test_report_reports_its_progress(report, tmp_path):
+def test_report_reports_its_progress(built):
     """``progress(done, total)`` from 0 to total, a step at a time, as the report is written."""
-    calls = []
-    config = resolve(None, {"run": {"backend": "grid"}})
-    results = report.out.parent
-    build_report(results, tmp_path / "again", config, progress=lambda d, n: calls.append((d, n)))
+    _, calls = built
     total = calls[0][1]
     assert [d for d, _ in calls] == list(range(total + 1))
     assert {n for _, n in calls} == {total}

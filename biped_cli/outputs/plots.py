@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from matplotlib import rcParams
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
@@ -35,13 +36,24 @@ TIME_SCALE_NOTE = (
 
 
 def save_figure(fig: Figure, path: Path, dpi: int = DPI, vector: bool = False) -> None:
-    """Render ``fig`` with Agg and write it atomically as PNG (and as SVG next to it)."""
+    """Render ``fig`` with Agg and write it atomically as PNG (and as SVG next to it).
+
+    Both are cropped to the figure's tight bounding box, measured once: finding it takes as
+    long as drawing a many-panel figure, and savefig(bbox_inches="tight") would find it anew
+    for each format (the PNG is the same pixels; the SVG's box differs by under 0.1 pt).
+    """
     FigureCanvasAgg(fig)
+    shown_dpi, fig.dpi = fig.dpi, dpi  # measure at the PNG's resolution, as savefig would
+    try:
+        fig.draw_without_rendering()
+        box = fig.get_tightbbox(fig.canvas.get_renderer()).padded(rcParams["savefig.pad_inches"])
+    finally:
+        fig.dpi = shown_dpi
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=dpi, bbox_inches="tight", pil_kwargs=PNG_OPTIONS)
+        fig.savefig(tmp, format="png", dpi=dpi, bbox_inches=box, pil_kwargs=PNG_OPTIONS)
     if vector:
         with atomic_path(path.with_suffix(".svg")) as tmp:
-            fig.savefig(tmp, format="svg", bbox_inches="tight")
+            fig.savefig(tmp, format="svg", bbox_inches=box)
 
 
 def time_limits(values: np.ndarray) -> tuple[float, float] | None:
