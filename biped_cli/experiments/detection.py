@@ -21,13 +21,13 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-from openpyxl import Workbook
 
 from biped_cli.assets import asset_path
 from biped_cli.atomic import atomic_path, write_text
 from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError, NotFoundError, OutputError
 from biped_cli.experiments import detection_accuracy as vision_accuracy
+from biped_cli.outputs.sheets import add_sheet, workbook
 from biped_cli.sim import scene
 from biped_cli.vision import drawing, localization
 from biped_cli.vision import features as vision
@@ -138,27 +138,24 @@ def _ground_truth(cfg, shot, det, world) -> dict:
 
 
 def _write_xlsx(path: Path, summary: dict) -> None:
-    wb = Workbook()
-    ws = wb.active
-    ws.title = "Detection"
-    ws.append(list(XLSX_HEADERS))
+    """Detection.xlsx: the thesis's columns, one row (header frozen, columns fitted)."""
     d, loc = summary.get("detection"), summary.get("localization") or {}
     fmt = lambda seq: " ".join(f"{v:.3f}" for v in seq)  # noqa: E731
     if d is None:
-        ws.append([summary["scene"], summary["detector"], summary["reference_keypoints"],
-                   summary["scene_keypoints"], None, None, None, None, None, None, None,
-                   summary["time_ms"]])
+        row = [summary["scene"], summary["detector"], summary["reference_keypoints"],
+               summary["scene_keypoints"], None, None, None, None, None, None, None,
+               summary["time_ms"]]
     else:
         world = loc.get("world_xyz_m")
-        ws.append([summary["scene"], d["detector"], d["n_reference_keypoints"],
-                   d["n_scene_keypoints"], d["n_matches"], d["n_inliers"],
-                   fmt(v for row in d["affine"] for v in row),
-                   "; ".join(fmt(p) for p in d["polygon_px"]), fmt(d["centre_px"]),
-                   None if world is None else fmt(world[:2]), loc.get("distance_m"),
-                   d["time_ms"]])
+        row = [summary["scene"], d["detector"], d["n_reference_keypoints"],
+               d["n_scene_keypoints"], d["n_matches"], d["n_inliers"],
+               fmt(v for line in d["affine"] for v in line),
+               "; ".join(fmt(p) for p in d["polygon_px"]), fmt(d["centre_px"]),
+               None if world is None else fmt(world[:2]), loc.get("distance_m"),
+               d["time_ms"]]
     try:
-        with atomic_path(path) as tmp:
-            wb.save(tmp)
+        with workbook(path, len(row)) as wb:
+            add_sheet(wb, "Detection", XLSX_HEADERS, [row])
     except OSError as exc:
         raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None
 
