@@ -7,8 +7,9 @@ learning that writes three workbooks of the same shape with xlsxwriter and three
 plots, once with xlsxwriter's defaults (temporary files) and once in its in-memory mode (the
 project's choice for a workbook this size, and the faster on this disk). All run as whole
 processes, in turn, so a busy machine slows each alike; the figures are medians, and the
-ratio is the project's median over the reference's. The cells of each side's workbooks are
-counted from the files, to show the shapes match.
+ratio is the project's median over the reference's. CPU seconds (user + system of the process)
+are printed too: on a shared machine they move less with the load than wall time. The cells
+of each side's workbooks are counted from the files, to show the shapes match.
 """
 
 from __future__ import annotations
@@ -23,9 +24,8 @@ import time
 import zipfile
 from pathlib import Path
 
-from measure import run_process
-
 HERE = Path(__file__).resolve().parent
+BIPED = Path(sys.executable).with_name("biped")
 
 
 def cells(folder: Path) -> int:
@@ -39,13 +39,27 @@ def cells(folder: Path) -> int:
     return n
 
 
-def reference(out: Path, strides: int, in_memory: bool) -> float:
-    """Wall seconds of the reference script writing into ``out``."""
+def timed(cmd: list[str]) -> tuple[float, float]:
+    """Run ``cmd`` to completion: (wall seconds, CPU seconds of the process)."""
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, str(HERE / "learn_reference.py"), str(out), "--strides",
-                    str(strides), *(["--in-memory"] if in_memory else [])], check=True,
-                   stderr=subprocess.DEVNULL)
-    return time.perf_counter() - t0
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _, status, usage = os.wait4(proc.pid, 0)
+    if os.waitstatus_to_exitcode(status) != 0:
+        raise subprocess.CalledProcessError(os.waitstatus_to_exitcode(status), cmd)
+    return time.perf_counter() - t0, usage.ru_utime + usage.ru_stime
+
+
+def reference(out: Path, strides: int, in_memory: bool) -> tuple[float, float]:
+    """(wall, CPU) seconds of the reference script writing into ``out``."""
+    return timed([sys.executable, str(HERE / "learn_reference.py"), str(out), "--strides",
+                  str(strides), *(["--in-memory"] if in_memory else [])])
+
+
+def _line(name: str, runs: list[tuple[float, float]]) -> tuple[float, float]:
+    wall, cpu = statistics.median(r[0] for r in runs), statistics.median(r[1] for r in runs)
+    print(f"{name}: median {wall:.2f} s wall (min {min(r[0] for r in runs):.2f}), "
+          f"{cpu:.2f} s CPU")
+    return wall, cpu
 
 
 def main() -> None:
@@ -59,19 +73,17 @@ def main() -> None:
             a, b = Path(tmp) / f"ours{i}", Path(tmp) / f"ref{i}"
             ref.append(reference(b, args.strides, False))
             ref_mem.append(reference(Path(tmp) / f"mem{i}", args.strides, True))
-            ours.append(run_process(["learn", "--joint", "hip", "--strides", str(args.strides),
-                                     "--backend", "grid", "--results", str(a), "-q"])[0])
+            ours.append(timed([str(BIPED), "learn", "--joint", "hip", "--strides",
+                               str(args.strides), "--backend", "grid", "--results", str(a), "-q"]))
         n_ours, n_ref = cells(Path(tmp) / "ours0"), cells(Path(tmp) / "ref0")
-    mo, mr, mm = statistics.median(ours), statistics.median(ref), statistics.median(ref_mem)
-    print(f"load average {os.getloadavg()[0]:.2f} (2 cores), {args.repeats} repeats each")
-    print(f"biped learn hip {args.strides} --backend grid: median {mo:.2f} s "
-          f"(min {min(ours):.2f}, max {max(ours):.2f}); {n_ours} workbook cells")
-    print(f"reference (replica + xlsxwriter + matplotlib): median {mr:.2f} s "
-          f"(min {min(ref):.2f}, max {max(ref):.2f}); {n_ref} workbook cells")
-    print(f"reference, xlsxwriter in memory: median {mm:.2f} s "
-          f"(min {min(ref_mem):.2f}, max {max(ref_mem):.2f})")
-    print(f"ratio {mo / mr:.2f} to the default reference, {mo / mm:.2f} to the in-memory one "
-          "(target <= 1.5)")
+    print(f"load average {os.getloadavg()[0]:.2f} (2 cores), {args.repeats} repeats each; "
+          f"workbook cells: ours {n_ours}, the reference's {n_ref}")
+    mo = _line(f"biped learn hip {args.strides} --backend grid", ours)
+    mr = _line("reference (replica + xlsxwriter defaults + matplotlib)", ref)
+    mm = _line("reference, xlsxwriter in memory", ref_mem)
+    for name, m in (("default", mr), ("in-memory", mm)):
+        print(f"ratio to the {name} reference: {mo[0] / m[0]:.2f} wall, {mo[1] / m[1]:.2f} CPU "
+              "(target <= 1.5)")
 
 
 if __name__ == "__main__":

@@ -84,6 +84,18 @@ def _floats(values) -> list:
     return [_num(v) for v in values]
 
 
+def _by_episode(frame, cols: list[str]) -> dict[int, list[list]]:
+    """Each episode's rows of ``cols`` as Python values: one conversion of the whole frame,
+    then slices (a groupby's per-episode conversions cost ten times as much)."""
+    frame = frame.sort_values("episode", kind="stable")
+    rows = frame[cols].to_numpy(dtype=object).tolist()
+    if not rows:
+        return {}
+    episodes = frame["episode"].to_numpy()
+    cuts = (np.flatnonzero(np.diff(episodes)) + 1).tolist()
+    return {int(episodes[a]): rows[a:b] for a, b in zip([0, *cuts], [*cuts, len(rows)])}
+
+
 def write_intermediate(records: RunRecords, path: Path) -> None:
     """One sheet per episode, a row per counted step; physics columns after the thesis's."""
     steps = records.steps
@@ -101,26 +113,22 @@ def write_intermediate(records: RunRecords, path: Path) -> None:
     ]
     headers = list(INTERMEDIATE_HEADERS) + [PHYSICS_HEADERS[c] for c in extra]
     counted = steps[steps["counted"]]
-    by_episode = {
-        ep: g[cols].to_numpy(dtype=object).tolist() for ep, g in counted.groupby("episode")
-    }
+    by_episode = _by_episode(counted, cols)
     with workbook(path, len(counted) * len(cols)) as wb:
         for ep in records.episodes["episode"]:
-            add_sheet(wb, sheet_name(int(ep)), headers, by_episode.get(ep, []), UNIT_NOTES)
+            add_sheet(wb, sheet_name(int(ep)), headers, by_episode.get(int(ep), []), UNIT_NOTES)
 
 
-def _moves(g) -> list[list]:
+def _moves(moves: list[list]) -> list[list]:
     """The rows below a Final sheet's table: every move of the episode, lined up.
 
-    One entry per move, the counted steps and then the uncounted goal move (App. D), so the
-    three sequences have the same length, Iterations + 1 when the episode reached its goal.
+    ``moves`` holds (start, action, next) per move: the counted steps and then the uncounted
+    goal move (App. D), so the three sequences have the same length, Iterations + 1 when the
+    episode reached its goal.
     """
-    starts = g["state_deg"].tolist() if g is not None else []
-    taken = g["action"].astype(int).tolist() if g is not None else []
-    nexts = g["next_state_deg"].tolist() if g is not None else []
     rows: list[list] = []
-    for label, values in ((START_LABEL, starts), (ACTION_LABEL, taken), (NEXT_LABEL, nexts)):
-        rows += [[], [label, ""], _floats(values)]
+    for k, label in enumerate((START_LABEL, ACTION_LABEL, NEXT_LABEL)):
+        rows += [[], [label, ""], _floats([m[k] for m in moves])]
     return rows
 
 
@@ -139,11 +147,11 @@ def write_final(records: RunRecords, path: Path, actions: tuple[int, ...]) -> No
     steps, episodes, q = records.steps, records.episodes, records.q
     headers = final_headers(q.shape[1], q.shape[2])
     action_values = np.asarray(actions)
-    groups = dict(tuple(steps.groupby("episode")))
+    moves = _by_episode(steps.astype({"action": int}), ["state_deg", "action", "next_state_deg"])
     cells = q.shape[0] * q.shape[1] * (q.shape[2] + 2) + 3 * len(steps)
     with workbook(path, cells) as wb:
         for i, ep in enumerate(episodes.itertuples(index=False)):
-            rows = _final_table(ep, q[i], action_values) + _moves(groups.get(ep.episode))
+            rows = _final_table(ep, q[i], action_values) + _moves(moves.get(int(ep.episode), []))
             add_sheet(wb, sheet_name(int(ep.episode)), headers, rows, UNIT_NOTES, wide=True)
 
 
