@@ -75,8 +75,12 @@ def add_sheet(wb: Workbook, title: str, headers: Sequence[str], rows: Sequence[S
     """
     ws = wb.add_worksheet(title)
     ws.freeze_panes(1, 0)
-    for i, w in enumerate(widths if widths is not None else column_widths([headers, *rows])):
-        ws.set_column(i, i, w)
+    widths = list(widths if widths is not None else column_widths([headers, *rows]))
+    first = 0
+    for i in range(1, len(widths) + 1):  # one call per run of equal widths
+        if i == len(widths) or widths[i] != widths[first]:
+            ws.set_column(first, i - 1, widths[first])
+            first = i
     if wide:
         ws.set_landscape()
         ws.fit_to_pages(1, 0)  # one page wide, as many tall as it takes
