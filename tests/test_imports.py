@@ -32,6 +32,8 @@ def test_help_imports_none_of_the_heavy_libraries():
         ("biped_cli.experiments.walk", {"matplotlib", "pandas", "openpyxl", "ray"}),
         # learn and detect: the learning stack and OpenCV come with the run that uses them
         ("biped_cli.experiments.scenario", set(HEAVY)),
+        # a detection renders and matches; SciPy only regenerates a shipped texture
+        ("biped_cli.experiments.detection", {"matplotlib", "pandas", "scipy", "openpyxl", "ray"}),
     ],
 )
 def test_commands_defer_what_they_use_late(module, never):

@@ -15,7 +15,6 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-from scipy.ndimage import gaussian_filter
 
 from biped_cli import assets
 
@@ -108,6 +107,8 @@ def uv_sphere_obj(radius_m: float, n_lon: int = 64, n_lat: int = 32) -> str:
 
 def ground_texture(size: int = 512, seed: int = 7) -> np.ndarray:
     """BGR grass-like texture: smooth low-contrast green blotches that tile seamlessly."""
+    from scipy.ndimage import gaussian_filter  # only when the shipped texture is regenerated
+
     rng = np.random.default_rng(seed)
     noise = rng.normal(0.0, 1.0, (size, size)).astype(np.float32)
     coarse = gaussian_filter(noise, 12.0, mode="wrap")  # wrap: the tile repeats seamlessly
