@@ -33,7 +33,6 @@ from biped_cli.errors import (
     UnreachableError,
     WalkFellError,
 )
-from biped_cli.experiments.detection import load_reference
 from biped_cli.experiments.runfolder import ensure_writable, now, write_metadata
 from biped_cli.experiments.scenario import sight, with_scenario
 from biped_cli.locomotion import metrics
@@ -180,6 +179,8 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
             n = story["reused"] if verb == "reused" else story["learned"]
             say(f"tables: {verb} {n} segment tables ({story['phase']} phase) in "
                 f"{story['seconds']:.2f} s")
+        from biped_cli.experiments.detection import load_reference  # OpenCV, when it looks
+
         result = walk(config, ref, xy, info["seen_ball_xy_m"][0], slip,
                       reference_bgr=load_reference(config.vision))
         timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
@@ -189,7 +190,7 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
         label = {"guide": w.guide_mode, "trajectory": w.trajectory, "phase": info["phase"]}
         if result is not None:
             write_walk_outputs(tmp, result, label, xy, config.vision.ball_radius_m,
-                               result.foot_m, w.tick_decimation, w.gif_fps)
+                               result.foot_m, w.tick_decimation, w.gif_fps, w.stop_band_m)
         timings["outputs_s"] = time.perf_counter() - t0
         write_metadata(tmp, config, req.command, {
             "started": started, "finished": now(), **info,

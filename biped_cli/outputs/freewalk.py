@@ -13,12 +13,12 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Polygon
-from openpyxl import Workbook
 
-from biped_cli.atomic import atomic_path, write_text
+from biped_cli.atomic import write_text
 from biped_cli.locomotion.records import FreeWalkResult
 from biped_cli.outputs.plots import save_figure
-from biped_cli.outputs.walk import TICKS_CSV, WALK_XLSX, _num
+from biped_cli.outputs.sheets import add_sheet, workbook
+from biped_cli.outputs.walk import RUN_HEADERS, TICKS_CSV, WALK_XLSX, _num
 from biped_cli.outputs.walk_film import WALK_GIF, write_film
 
 PLOTS = ("walk_progress.png", "walk_footprints.png", "walk_zmp.png")
@@ -30,39 +30,26 @@ STEP_HEADERS = (
 )  # fmt: skip
 
 
-def _sheet(ws, rows: list[list], widths: int = 14) -> None:
-    """Rows into a sheet, header frozen and columns sized."""
-    for row in rows:
-        ws.append(row)
-    ws.freeze_panes = "A2"
-    for col in ws.columns:
-        width = max(len(str(c.value)) for c in col if c.value is not None)
-        ws.column_dimensions[col[0].column_letter].width = min(40, max(widths, width + 2))
-
-
-def write_workbook(path: Path, result: FreeWalkResult, label: dict) -> None:
-    """Walk.xlsx: 'Steps' (a row per step) and 'Run' (outcome, labels, the push)."""
-    wb = Workbook()
-    ws = wb.active
-    ws.title = "Steps"
-    rows = [list(STEP_HEADERS)]
-    for s in result.strides:
-        rows.append([s.stride, s.leg, _num(s.start_s), _num(s.end_s), _num(s.foot_true[0]),
-                     _num(s.foot_true[1]), _num(s.foot_true[2]), _num(s.foot_est[0]),
-                     _num(s.foot_est[1]), _num(s.step_m), _num(s.adjusted_m), s.looked,
-                     s.ball_found, _num(s.est_gap_m), _num(s.min_zmp_margin_m),
-                     _num(s.max_tilt_deg), s.fell])
-    _sheet(ws, rows)
+def write_workbook(path: Path, result: FreeWalkResult, label: dict, ball_xy, band) -> None:
+    """Walk.xlsx: 'Steps' (a row per step) and 'Run' (outcome, labels, the push), each with
+    its header row frozen and its columns sized to their content."""
+    rows = [[s.stride, s.leg, _num(s.start_s), _num(s.end_s), _num(s.foot_true[0]),
+             _num(s.foot_true[1]), _num(s.foot_true[2]), _num(s.foot_est[0]),
+             _num(s.foot_est[1]), _num(s.step_m), _num(s.adjusted_m), s.looked,
+             s.ball_found, _num(s.est_gap_m), _num(s.min_zmp_margin_m),
+             _num(s.max_tilt_deg), s.fell] for s in result.strides]
     push = result.push or {}
-    run = [["key", "value"]] + [[k, v] for k, v in {
+    run = [[k, v] for k, v in {
         **label, "outcome": result.outcome.value, "reason": result.reason,
+        "ball_x_m": _num(ball_xy[0]), "ball_y_m": _num(ball_xy[1]),
+        "stop_band_low_m": band[0], "stop_band_high_m": band[1],
         "stop_gap_m": _num(result.stop_gap_m), "heading_error_deg": _num(result.heading_error_deg),
         "falls": result.falls, "steps": sum(not s.fell for s in result.strides),
         "ball_moved_m": _num(result.ball_moved_m), "turned_deg": _num(result.turned_deg),
         **{f"push_{k}": v for k, v in push.items()}}.items()]
-    _sheet(wb.create_sheet("Run"), run, 20)
-    with atomic_path(path) as tmp:
-        wb.save(tmp)
+    with workbook(path, len(STEP_HEADERS) * len(rows)) as wb:
+        add_sheet(wb, "Steps", STEP_HEADERS, rows)
+        add_sheet(wb, "Run", RUN_HEADERS, run)
 
 
 def write_ticks(path: Path, result: FreeWalkResult) -> None:
@@ -156,11 +143,11 @@ def plot_zmp(path: Path, result: FreeWalkResult, label: dict) -> None:
 
 
 def write_free_outputs(folder: Path, result: FreeWalkResult, label: dict, ball_xy,
-                       radius_m: float, fps: float) -> None:
+                       radius_m: float, fps: float, band: tuple[float, float]) -> None:
     """All of a free walk's files into ``folder``."""
     film_label = {"guide": label["guide"], "trajectory": f"free walker ({label['robot']})"}
     write_film(folder / WALK_GIF, result.film, film_label, fps)
-    write_workbook(folder / WALK_XLSX, result, label)
+    write_workbook(folder / WALK_XLSX, result, label, ball_xy, band)
     write_ticks(folder / TICKS_CSV, result)
     plot_progress(folder / PLOTS[0], result, label, radius_m)
     plot_footprints(folder / PLOTS[1], result, label, ball_xy, radius_m)

@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from matplotlib import rcParams
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
@@ -25,6 +26,7 @@ PLOT_FILES = {
 
 
 DPI = 150  # print quality; the report also writes every figure as SVG
+PNG_OPTIONS = {"compress_level": 3}  # zlib level: a quarter faster than 6, files ~15 % bigger
 TYPICAL_PERCENTILES = (5, 95)
 TIME_SCALE_NOTE = (
     f"time in {TIME_UNIT} on a log axis limited to the {TYPICAL_PERCENTILES[0]}th-"
@@ -34,13 +36,24 @@ TIME_SCALE_NOTE = (
 
 
 def save_figure(fig: Figure, path: Path, dpi: int = DPI, vector: bool = False) -> None:
-    """Render ``fig`` with Agg and write it atomically as PNG (and as SVG next to it)."""
+    """Render ``fig`` with Agg and write it atomically as PNG (and as SVG next to it).
+
+    Both are cropped to the figure's tight bounding box, measured once: finding it takes as
+    long as drawing a many-panel figure, and savefig(bbox_inches="tight") would find it anew
+    for each format (the PNG is the same pixels; the SVG's box differs by under 0.1 pt).
+    """
     FigureCanvasAgg(fig)
+    shown_dpi, fig.dpi = fig.dpi, dpi  # measure at the PNG's resolution, as savefig would
+    try:
+        fig.draw_without_rendering()
+        box = fig.get_tightbbox(fig.canvas.get_renderer()).padded(rcParams["savefig.pad_inches"])
+    finally:
+        fig.dpi = shown_dpi
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=dpi, bbox_inches="tight")
+        fig.savefig(tmp, format="png", dpi=dpi, bbox_inches=box, pil_kwargs=PNG_OPTIONS)
     if vector:
         with atomic_path(path.with_suffix(".svg")) as tmp:
-            fig.savefig(tmp, format="svg", bbox_inches="tight")
+            fig.savefig(tmp, format="svg", bbox_inches=box)
 
 
 def time_limits(values: np.ndarray) -> tuple[float, float] | None:
