@@ -59,11 +59,12 @@ def test_workbook_has_the_thesis_columns(run):
     assert len(row["Transform (2x3)"].split()) == 6
 
 
-def test_run_on_a_photo_localizes_on_the_ground_plane(run, tmp_path):
+def test_run_on_a_photo_localizes_by_the_camera_model(run, tmp_path):
     out, first = run
     s = detection_run.run_detection(CFG, None, 0.0, tmp_path / "photo",
                                     scene_path=out / "scene.png", camera_params=DEFAULT_CAMERA)
-    assert s["localization"]["method"] == "ground plane" and "ground_truth" not in s
+    assert s["localization"]["method"] == "camera model" and "ground_truth" not in s
+    assert s["localization"]["idealised_sensor"] is False
     assert s["localization"]["world_xyz_m"][:2] == pytest.approx(
         first["localization"]["world_xyz_m"][:2], abs=0.05)
 

@@ -24,6 +24,8 @@ DETECTORS: dict[str, dict[str, Any]] = {
              "descriptor_scale": 1.0, "params": {"hessianThreshold": 100, "extended": False}},
 }
 MATCH_MODES = ("ratio", "threshold")
+RANGINGS = ("camera", "depth")
+RANGING_CUES = ("both", "size", "ground")
 TRANSFORMS = ("affine", "similarity")
 
 
@@ -94,8 +96,37 @@ class VisionConfig:
     trusted_ncc: float = _f(0.85, "the fitted centre is kept, not refined on the outline, when "
                             "the warped reference correlates at least this well (the scene "
                             "shows the reference's side)", "measured")
+    measure_outline: bool = _f(True, "measure the ball's radius on its outline (sub-pixel) "
+                               "rather than take the fitted transform's scale, which "
+                               "perspective makes a few % small (ranging by size needs it)",
+                               "measured, docs/vision.md")
+    outline_radius_tolerance: float = _f(0.15, "the outline's radius is kept only within this "
+                                         "fraction of the transform's (else clutter won)",
+                                         "measured")
     outline_search: float = _f(0.8, "outline search window half-size, in ball radii",
                                "measured")
+    ranging: str = _f("camera", "how the ball's position is found from its detection: camera "
+                      "(the camera model alone: the ball's apparent size and the ray through "
+                      "its centre against the ground, at the estimated camera pose) or depth "
+                      "(the renderer's depth buffer: an idealised, noise-free depth sensor a "
+                      "monocular robot does not have)", "issue 19; thesis 4.6, 5.3")
+    ranging_cues: str = _f("both", "camera ranging cues: both (inverse-variance mean), size "
+                           "(apparent radius only) or ground (ray against the ground only)",
+                           "measured, docs/vision.md")
+    ranging_radius_sigma: float = _f(0.02, "camera ranging: relative standard deviation of the "
+                                     "detected radius (the size cue's error model)",
+                                     "measured, benchmarks/bench_ranging.py")
+    ranging_pixel_sigma_px: float = _f(0.5, "camera ranging: standard deviation of a measured "
+                                       "pixel position (px)", "measured")
+    ranging_pitch_sigma_deg: float = _f(0.3, "camera ranging: standard deviation of the "
+                                        "estimated camera pitch (deg; the ground cue's error "
+                                        "model)", "measured, benchmarks/bench_ranging.py")
+    ranging_height_sigma_m: float = _f(0.005, "camera ranging: standard deviation of the "
+                                       "estimated camera height (m)", "measured")
+    ranging_max_disagreement: float = _f(4.0, "camera ranging: cues further apart than this "
+                                         "many standard deviations mean one is wrong; the one "
+                                         "with the smaller standard deviation is kept alone",
+                                         "our choice")
     ball_radius_m: float = _f(0.11, "soccer-ball radius (size 5 ball)", "FIFA size 5; digest §7")
     ball_default_xy: tuple[float, ...] = _f((1.5, 0.0), "default ball position, world x y (m)",
                                             "thesis 10.2: one ball straight ahead")
@@ -117,7 +148,8 @@ class VisionConfig:
     def validate(self) -> list[str]:
         """Human-readable problems with these settings (empty when fine)."""
         problems = []
-        choices = {"detector": DETECTORS, "match_mode": MATCH_MODES, "transform": TRANSFORMS}
+        choices = {"detector": DETECTORS, "match_mode": MATCH_MODES, "transform": TRANSFORMS,
+                   "ranging": RANGINGS, "ranging_cues": RANGING_CUES}
         for name, allowed in choices.items():
             if getattr(self, name) not in allowed:
                 problems.append(f"vision.{name} is {getattr(self, name)!r}; use one of "
@@ -126,7 +158,9 @@ class VisionConfig:
                     "ball_radius_m", "image_width", "image_height", "region_target_px",
                     "region_min_px", "near_m", "scenario_grid_m",
                     "reference_px", "knn_candidates", "distance_threshold", "outline_search",
-                    "frame_points", "region_max_radius_px")
+                    "frame_points", "region_max_radius_px", "ranging_radius_sigma",
+                    "ranging_pixel_sigma_px", "ranging_max_disagreement",
+                    "outline_radius_tolerance")
         problems += [f"vision.{n} must be > 0, got {getattr(self, n)}" for n in positive
                      if not getattr(self, n) > 0]
         if not 0.0 < self.ratio_threshold <= 1.0:
@@ -157,6 +191,9 @@ class VisionConfig:
         if not -89.0 <= self.camera_pitch_deg <= 89.0:
             problems.append(f"vision.camera_pitch_deg must be in [-89, 89], got "
                             f"{self.camera_pitch_deg}")
+        if self.ranging_pitch_sigma_deg < 0 or self.ranging_height_sigma_m < 0:
+            problems.append("vision.ranging_pitch_sigma_deg and vision.ranging_height_sigma_m "
+                            "must be >= 0")
         if self.far_m <= self.near_m:
             problems.append(f"vision.far_m ({self.far_m}) must exceed near_m ({self.near_m})")
         if self.camera_height_m <= 0:

@@ -6,10 +6,11 @@ than ``FIGURE_MAX_PX`` is drawn scaled down (``figure_scale`` in the JSON); the 
 the scene's own pixels. Every file is
 written to a temporary name and renamed.
 
-Localization (thesis 4.6, 5.3): the ball's centre pixel becomes a world point — from the depth
-buffer when the scene was rendered, else by intersecting its viewing ray with the horizontal
-plane through the ball's centre — and the distance is the ground distance from the robot
-origin. The thesis's "bottom-left corner" is reported too, projected onto the ground.
+Localization (thesis 4.6, 5.3): the ball's centre pixel and radius become a world point by the
+configured ranging (``vision.ranging``): ``camera``, the camera model alone (apparent size and
+the ray against the ground, ``biped_cli.vision.ranging``), or ``depth``, the renderer's depth
+buffer (an idealised sensor, labelled so) — and the distance is the ground distance from the
+robot origin. The thesis's "bottom-left corner" is reported too, projected onto the ground.
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError, NotFoundError, OutputError
 from biped_cli.experiments import detection_accuracy as vision_accuracy
 from biped_cli.sim import scene
-from biped_cli.vision import drawing, localization
+from biped_cli.vision import drawing, localization, ranging
 from biped_cli.vision import features as vision
 
 REFERENCE_PATH = asset_path("ball_reference.png")
@@ -110,17 +111,20 @@ def resolve_camera(cfg: VisionConfig, camera_params: dict | None) -> scene.Camer
 
 
 def _localize(cfg, det, shot, view, proj, width, height) -> dict:
+    """The ball's world position by the configured ranging (camera model or depth buffer)."""
     depth = None if shot is None else shot.depth
-    world = localization.localize_ball(det.centre_px, det.radius_px, view, proj, width, height,
-                                cfg.ball_radius_m, depth)
-    method = "ground plane" if depth is None else "depth buffer"
+    found = ranging.range_ball(det.centre_px, det.radius_px, view, proj, width, height, cfg,
+                               depth)
+    method = ranging.DEPTH_BUFFER if cfg.ranging == "depth" else ranging.CAMERA_MODEL
     corner = localization.localize_on_plane(*det.bottom_left_px, view, proj, width, height, 0.0)
-    if world is None:
+    if found is None:
         return {"method": method, "world_xyz_m": None, "distance_m": None,
-                "bottom_left_world_xy_m": None}
-    return {"method": method, "world_xyz_m": [float(c) for c in world],
+                "bottom_left_world_xy_m": None, "ranging": None}
+    world = found.world_xyz_m
+    return {"method": method, "world_xyz_m": list(world),
             "distance_m": localization.distance_from_robot(world[:2]),
-            "bottom_left_world_xy_m": None if corner is None else [float(c) for c in corner[:2]]}
+            "bottom_left_world_xy_m": None if corner is None else [float(c) for c in corner[:2]],
+            "idealised_sensor": method == ranging.DEPTH_BUFFER, "ranging": found.as_dict()}
 
 
 def _ground_truth(cfg, shot, det, world) -> dict:
@@ -133,7 +137,9 @@ def _ground_truth(cfg, shot, det, world) -> dict:
     if det is not None:
         out["centre_error_radii"] = math.hypot(det.centre_px[0] - gu, det.centre_px[1] - gv) / r
     if world is not None:
-        out["world_error_m"] = math.hypot(world[0] - shot.ball_xy[0], world[1] - shot.ball_xy[1])
+        dx, dy = world[0] - shot.ball_xy[0], world[1] - shot.ball_xy[1]
+        out["world_error_m"] = math.hypot(dx, dy)
+        out["world_error_xy_m"] = [dx, dy]  # estimate minus truth
     return out
 
 

@@ -3,11 +3,14 @@ view, the detection pipeline, and where the robot believes its camera is.
 
 At every touchdown the torso camera's frame is rendered from where the camera really is (the
 scene's ball and ground, as ``sim.scene`` draws them for ``biped detect``) and searched for
-the ball. A found ball is localized through the depth buffer, but with the robot's *own*
-estimate of its camera pose: x from the odometry of the feet, height and pitch from the leg
-encoders and the IMU. So the re-localized ball carries the robot's own errors, not the
-simulator's truth. A ball that should be in view but is not found counts as a miss; close to
-the ball it leaves the view, and odometry alone carries the last steps.
+the ball. A found ball is localized by the configured ranging (``vision.ranging``: ``camera``,
+the camera model alone, or ``depth``, the renderer's idealised depth buffer;
+``biped_cli.vision.ranging``), with the robot's *own* estimate of its camera pose: x from the
+odometry of the feet, height and pitch from the leg encoders and the IMU. So the re-localized
+ball carries the robot's own errors, not the simulator's truth; each ``Look`` says how far off
+it was (estimate minus truth: the position in the odometry frame, and the range alone). A
+ball that should be in view but is not found counts as a miss; close to the ball it leaves
+the view, and odometry alone carries the last steps.
 """
 
 from __future__ import annotations
@@ -22,7 +25,7 @@ from biped_cli.config import Config
 from biped_cli.locomotion import kinematics as kin
 from biped_cli.sim.scene import CameraPose, SceneRenderer, camera_matrices
 from biped_cli.sim.walkworld import WalkWorld
-from biped_cli.vision import features, localization
+from biped_cli.vision import features, localization, ranging
 
 
 @dataclass(frozen=True)
@@ -34,6 +37,22 @@ class Look:
     found: bool
     ball_x_est_m: float | None  # in the odometry frame (the start ankle at 0)
     frame: np.ndarray  # RGB, for the film
+    # Added for issue 19 (all default to None, so older callers are unaffected):
+    ranging: str | None = None  # "camera model: size+ground", "depth buffer: depth", ...
+    ball_y_est_m: float | None = None  # lateral, odometry frame
+    ball_x_true_m: float | None = None  # the truth in the odometry frame
+    ball_x_error_m: float | None = None  # estimate minus truth: ranging + pose + odometry
+    range_est_m: float | None = None  # estimated camera -> ball centre, from the estimated pose
+    range_true_m: float | None = None  # true camera -> true ball centre
+    range_error_m: float | None = None  # range_est_m - range_true_m: the ranging error alone
+    camera_est: CameraPose | None = None  # the pose the ball was ranged from
+    camera_true: CameraPose | None = None  # where the camera really was
+
+    def errors(self) -> dict:
+        """The ranging record of this look for run.json / Walk.xlsx (JSON-ready)."""
+        keys = ("ranging", "ball_y_est_m", "ball_x_true_m", "ball_x_error_m", "range_est_m",
+                "range_true_m", "range_error_m")
+        return {k: getattr(self, k) for k in keys}
 
 
 def _rot_y(angle: float) -> np.ndarray:
@@ -59,6 +78,8 @@ class Eyes:
         self._eye0 = np.asarray(eye) - self._hip_true()
         self._fwd0, self._up0 = np.asarray(fwd), np.asarray(up)
         self._pitch0 = pitch
+        # the odometry frame starts at the standing ankles (world x of their midpoint)
+        self._odo_origin_x = 0.5 * (world.ankle_x("left") + world.ankle_x("right"))
         self.looks: list[Look] = []
 
     def close(self) -> None:
@@ -98,14 +119,28 @@ class Eyes:
             expected = px is not None and bool(margin <= px[0] <= cfg.image_width - margin
                                            and margin <= px[1] <= cfg.image_height - margin)
         det = features.detect(self.reference[id(cfg)], shot.bgr, cfg)
-        x_est = None
-        if det is not None:
-            world = localization.localize_ball(det.centre_px, det.radius_px, view, proj,
-                                               cfg.image_width, cfg.image_height,
-                                               cfg.ball_radius_m, shot.depth)
-            x_est = None if world is None else float(world[0])
-        out = Look(t_s, expected, det is not None and x_est is not None, x_est, shot.rgb)
+        found = None if det is None else ranging.range_ball(
+            det.centre_px, det.radius_px, view, proj, cfg.image_width, cfg.image_height, cfg,
+            shot.depth)
+        true_cam = CameraPose(tuple(map(float, eye)), tuple(map(float, fwd)),
+                              tuple(map(float, up)), "true")
+        out = Look(t_s, expected, found is not None,
+                   None if found is None else found.world_xyz_m[0], shot.rgb,
+                   camera_est=est, camera_true=true_cam, **self._errors(found, ball, eye))
         self.looks.append(out)
+        return out
+
+    def _errors(self, found, ball, eye) -> dict:
+        """Look's ranging fields: the estimate against the truth (None where unknown)."""
+        if ball is None:
+            return {}
+        truth_x = float(ball[0]) - self._odo_origin_x
+        out = {"ball_x_true_m": truth_x,
+               "range_true_m": float(np.linalg.norm(np.asarray(ball) - np.asarray(eye)))}
+        if found is not None:
+            out.update(ranging=f"{found.method}: {found.cue}", ball_y_est_m=found.world_xyz_m[1],
+                       ball_x_error_m=found.world_xyz_m[0] - truth_x, range_est_m=found.range_m,
+                       range_error_m=found.range_m - out["range_true_m"])
         return out
 
 

@@ -15,7 +15,8 @@ a robust affine fit, the reference outline mapped into the scene — runs here a
 4. Then the high-contrast blobs are searched the same way (small far balls that the whole
    frame's points miss).
 5. The centre is refined on the ball's round outline (``biped_cli.vision.silhouette``), since the
-   reference shows one side of the ball and the scene may show another.
+   reference shows one side of the ball and the scene may show another; the radius is
+   measured on the outline (sub-pixel), which ranging by apparent size needs.
 
 The first candidate that verifies is the answer; if none does, the answer is None.
 """
@@ -36,7 +37,7 @@ from biped_cli.vision.candidates import contrast_blobs, vote_candidates
 from biped_cli.vision.detectors import available_detectors, features, make_detector
 from biped_cli.vision.matching import match, search_region, verify
 from biped_cli.vision.reference import Reference, as_bgr, prepare_reference
-from biped_cli.vision.silhouette import refine_centre
+from biped_cli.vision.silhouette import outline_radius, refine_centre
 
 __all__ = ["Detection", "Reference", "available_detectors", "detect", "make_detector",
            "prepare_reference", "strongest_points", "work_image"]
@@ -66,6 +67,7 @@ class Detection:
     scene_keypoints: np.ndarray  # (M, 5) scene px
     matches: np.ndarray  # (K, 2) int: reference index, scene index
     inliers: np.ndarray  # (K,) bool
+    radius_source: str = "transform"  # "outline": measured on the outline (see detect)
 
 
 def work_image(scene_bgr: np.ndarray, cfg: VisionConfig) -> tuple[np.ndarray, float]:
@@ -160,6 +162,13 @@ def detect(reference, scene_bgr: np.ndarray, cfg: VisionConfig) -> Detection | N
         if refined is not None:
             shift = np.subtract(refined[0], centre)
             centre, radius, poly = centre + shift, refined[1], poly + shift
+    # The transform's scale is that of the matched panels, which perspective makes a few %
+    # off the outline's; ranging by size needs the outline's own across-radius.
+    focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
+    measured = outline_radius(gray, centre, radius, focal) if cfg.measure_outline else None
+    source = "transform"
+    if measured is not None and abs(measured / radius - 1.0) < cfg.outline_radius_tolerance:
+        radius, source = measured, "outline"
     # Back to frame pixels.
     a, poly, centre, radius = a / f, poly / f, centre / f, radius / f
     pts = found["pts"].copy()
@@ -176,4 +185,4 @@ def detect(reference, scene_bgr: np.ndarray, cfg: VisionConfig) -> Detection | N
         radius_px=radius, ncc=found["ncc"], region_px=tuple(int(round(v / f)) for v in box),
         search=how, work_scale=f, time_ms=(time.perf_counter() - t0) * 1000.0,
         reference_keypoints=ref.keypoints, scene_keypoints=pts, matches=found["pairs"],
-        inliers=found["inliers"])
+        inliers=found["inliers"], radius_source=source)

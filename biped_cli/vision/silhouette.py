@@ -106,3 +106,58 @@ def refine_centre(gray: np.ndarray, centre_px, radius_px: float, search: float =
     if not np.isfinite(best) or best < min_contrast * max(background, 1.0):
         return None
     return (float(best_c[0] / s + x0), float(best_c[1] / s + y0)), best_r / s
+
+
+def outline_radius(gray: np.ndarray, centre_px, radius_px: float, focal_px: float | None = None,
+                   span: float = 0.2) -> float | None:
+    """The across-radius (px) of the ball's outline, measured to a fraction of a pixel.
+
+    Along 48 directions from the centre, the outline is where the grey level changes most
+    within ``span`` (a fraction) of radius_px; the answer is a trimmed mean of those radii
+    about their median, so panel seams near the rim and clutter at a few angles do not count.
+    None when too few directions lie inside the image.
+    """
+    h, w = gray.shape
+    s = 40.0 / max(radius_px, 1.0)  # resample so the ball is 40 px: sub-pixel steps
+    half = (1.0 + span) * radius_px + 4
+    x0, y0 = int(max(0, centre_px[0] - half)), int(max(0, centre_px[1] - half))
+    x1, y1 = int(min(w, centre_px[0] + half + 1)), int(min(h, centre_px[1] + half + 1))
+    if x1 - x0 < 8 or y1 - y0 < 8:
+        return None
+    crop = cv2.resize(gray[y0:y1, x0:x1], None, fx=s, fy=s, interpolation=cv2.INTER_CUBIC
+                      if s > 1 else cv2.INTER_AREA).astype(np.float32)
+    crop = cv2.GaussianBlur(crop, (0, 0), 1.0)
+    gx, gy = cv2.Sobel(crop, cv2.CV_32F, 1, 0), cv2.Sobel(crop, cv2.CV_32F, 0, 1)
+    off = np.array([centre_px[0] - w / 2.0, centre_px[1] - h / 2.0])
+    rho = float(np.hypot(*off))
+    pts, nrm = _outline_shape(float(np.hypot(rho, focal_px) / focal_px), off / rho) \
+        if focal_px and rho > 1e-6 else _outline_shape(1.0, (1.0, 0.0))
+    c = np.array([(centre_px[0] - x0) * s, (centre_px[1] - y0) * s], np.float32)
+    scales = np.linspace(1.0 - span, 1.0 + span, 81, dtype=np.float32)
+    p = c + 40.0 * scales[None, :, None] * pts[:, None, :]  # (A, S, 2)
+    mx, my = np.ascontiguousarray(p[..., 0]), np.ascontiguousarray(p[..., 1])
+    sx = cv2.remap(gx, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
+    sy = cv2.remap(gy, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
+    g = np.abs(sx * nrm[:, None, 0] + sy * nrm[:, None, 1])
+    hh, ww = crop.shape
+    inside = ((mx >= 1) & (mx <= ww - 2) & (my >= 1) & (my <= hh - 2)).all(axis=1)
+    if inside.sum() < 0.4 * len(pts):
+        return None
+    gi = g[inside]
+    # The outline is the outermost strong edge: panel seams lie inside it, quiet ground out.
+    strong = gi >= 0.6 * gi.max(axis=1, keepdims=True)
+    k = len(scales) - 1 - np.argmax(strong[:, ::-1], axis=1)
+    # climb to the local peak of that edge, then a parabola through it and its neighbours
+    for _ in range(3):
+        up = np.clip(k + 1, 0, len(scales) - 1)
+        k = np.where(gi[np.arange(len(k)), up] > gi[np.arange(len(k)), k], up, k)
+        dn = np.clip(k - 1, 0, len(scales) - 1)
+        k = np.where(gi[np.arange(len(k)), dn] > gi[np.arange(len(k)), k], dn, k)
+    kk = np.clip(k, 1, len(scales) - 2)
+    a, b, cc = (gi[np.arange(len(kk)), kk + d] for d in (-1, 0, 1))
+    den = a - 2 * b + cc
+    frac = np.where(np.abs(den) > 1e-9, 0.5 * (a - cc) / np.where(den == 0, 1, den), 0.0)
+    r = scales[kk] + np.clip(frac, -1, 1) * (scales[1] - scales[0])
+    med = float(np.median(r))
+    near = r[np.abs(r - med) < 0.04]
+    return float(near.mean() if len(near) >= 0.3 * len(r) else med) * radius_px
