@@ -94,6 +94,7 @@ vision:
   reference_scales: [1.0, 0.6, 0.35]  # reference pyramid: scales at which reference features are extracted [measured]
   region_target_px: 160  # candidate regions are resized so the object is this wide [measured]
   work_max_px: 640  # detection works on the frame scaled down so its longer side is at most this (px); results are in the frame's own pixels, and the time per frame is bounded whatever the photo's size [measured]
+  search_scales: [0.5, 2.0]  # when the work-size frame yields no ball, it is searched again scaled by each of these (vote candidates only): 0.5 finds large balls on fine texture, 2 small and blurred ones [measured, docs/vision.md]
   frame_points: 1000  # strongest points of the whole (work-size) frame whose matches vote for ball centres and sizes [measured]
   vote_candidates: 4  # most ball candidates taken from the match votes (0: none) [measured]
   region_max_candidates: 4  # most high-contrast blob regions examined per frame, after the vote candidates [measured]

@@ -78,6 +78,11 @@ class VisionConfig:
     work_max_px: int = _f(640, "detection works on the frame scaled down so its longer side is "
                           "at most this (px); results are in the frame's own pixels, and the "
                           "time per frame is bounded whatever the photo's size", "measured")
+    search_scales: tuple[float, ...] = _f((0.5, 2.0), "when the work-size frame yields no ball, "
+                                          "it is searched again scaled by each of these "
+                                          "(vote candidates only): 0.5 finds large balls on "
+                                          "fine texture, 2 small and blurred ones",
+                                          "measured, docs/vision.md")
     frame_points: int = _f(1000, "strongest points of the whole (work-size) frame whose "
                            "matches vote for ball centres and sizes", "measured")
     vote_candidates: int = _f(4, "most ball candidates taken from the match votes (0: none)",
@@ -180,6 +185,9 @@ class VisionConfig:
             problems.append(f"vision.max_anisotropy must be >= 1, got {self.max_anisotropy}")
         if not -1.0 <= self.min_ncc <= 1.0:
             problems.append(f"vision.min_ncc must be in [-1, 1], got {self.min_ncc}")
+        if any(not 0 < s <= 4 for s in self.search_scales):
+            problems.append(f"vision.search_scales must each be in (0, 4], got "
+                            f"{self.search_scales}")
         if not self.reference_scales or any(not 0 < s <= 4 for s in self.reference_scales):
             problems.append(f"vision.reference_scales must be non-empty, each in (0, 4], got "
                             f"{self.reference_scales}")

@@ -183,10 +183,11 @@ class SceneRenderer:
     def render(self, ball_xy=None, rotation_deg: float = 0.0, *,
                eye=None, target=None, up=None, width=None, height=None,
                fov_deg=None, ground=True, distractors=False,
-               orientation_xyzw=None) -> RenderedScene:
+               orientation_xyzw=None, light=None) -> RenderedScene:
         """Render the frame with the ball at ball_xy (None: no ball) rotated in-plane;
         distractors adds a white line and two boxes; orientation_xyzw (a quaternion)
-        replaces the pentagon-facing-the-camera orientation."""
+        replaces the pentagon-facing-the-camera orientation; light = (direction towards the
+        light, ambient, diffuse, specular) replaces the soft default from above the camera."""
         cfg, c = self.cfg, self.client
         w, h = width or cfg.image_width, height or cfg.image_height
         view, proj, cam = self.view, self.proj, self.camera
@@ -210,11 +211,13 @@ class SceneRenderer:
             orn = _look_rotation(to_cam / np.linalg.norm(to_cam), rotation_deg) \
                 if orientation_xyzw is None else list(orientation_xyzw)
             c.resetBasePositionAndOrientation(self.ball, centre.tolist(), orn)
-        light = (np.asarray(cam.eye) + np.array([0.0, 0.0, 2.0])).tolist()
+        if light is None:
+            light = ((np.asarray(cam.eye) + np.array([0.0, 0.0, 2.0])).tolist(), 0.7, 0.35, 0.0)
         _, _, rgba, depth, seg = c.getCameraImage(
             w, h, viewMatrix=view.T.ravel().tolist(), projectionMatrix=proj.T.ravel().tolist(),
-            renderer=pybullet.ER_TINY_RENDERER, lightDirection=light, shadow=0,
-            lightAmbientCoeff=0.7, lightDiffuseCoeff=0.35, lightSpecularCoeff=0.0)
+            renderer=pybullet.ER_TINY_RENDERER, lightDirection=list(light[0]), shadow=0,
+            lightAmbientCoeff=light[1], lightDiffuseCoeff=light[2],
+            lightSpecularCoeff=light[3])
         rgba = np.asarray(rgba, np.uint8).reshape(h, w, 4)
         seg = np.asarray(seg, np.int32).reshape(h, w)
         return RenderedScene(rgb=rgba[..., :3].copy(), depth=np.asarray(depth, np.float32)
@@ -251,3 +254,19 @@ def render_reference(cfg: VisionConfig, renderer: SceneRenderer | None = None) -
     crop = (slice(vs.min(), vs.max() + 1), slice(us.min(), us.max() + 1))
     bgr, alpha = shot.bgr[crop], shot.ball_mask[crop].astype(np.uint8) * 255
     return np.dstack([bgr, alpha])
+
+
+def render_ball_sprite(renderer: SceneRenderer, side_px: int, orientation_xyzw,
+                       light) -> np.ndarray:
+    """The 3-D ball (mesh and texture) in any orientation under a directional light, as a
+    BGRA image cropped to the ball (alpha = ball), for compositing into photographs; light
+    as for ``SceneRenderer.render``."""
+    r = renderer.cfg.ball_radius_m
+    dist = 12.0 * r
+    fov = math.degrees(2.0 * math.asin(r / dist)) * 1.08
+    shot = renderer.render((0.0, 0.0), eye=(0.0, -dist, r), target=(0.0, 0.0, r),
+                           up=(0.0, 0.0, 1.0), width=side_px, height=side_px, fov_deg=fov,
+                           ground=False, orientation_xyzw=list(orientation_xyzw), light=light)
+    vs, us = np.nonzero(shot.ball_mask)
+    crop = (slice(vs.min(), vs.max() + 1), slice(us.min(), us.max() + 1))
+    return np.dstack([shot.bgr[crop], shot.ball_mask[crop].astype(np.uint8) * 255])

@@ -89,7 +89,30 @@ def strongest_points(image_bgr: np.ndarray, cfg: VisionConfig) -> np.ndarray:
 
 
 def _search(ref: Reference, gray: np.ndarray, cfg: VisionConfig):
-    """The first verified candidate in the work frame: (result dict, box, how) or None."""
+    """The first verified candidate in the work frame: (result dict, box, how) or None.
+
+    The frame is searched at its work size, then, while nothing verifies, at each
+    ``search_scales`` entry (vote candidates only): a large or close ball on fine texture
+    (grass, gravel, carpet) loses the frame's strongest points to the texture, which a
+    half-size copy averages away while the ball's panels stay; a small, blurred ball has too
+    few points at the work size, which a double-size copy gives it."""
+    found = _search_scale(ref, gray, cfg, blobs=True)
+    for scale in cfg.search_scales:
+        if found is not None:
+            break
+        small = cv2.resize(gray, None, fx=scale, fy=scale,
+                           interpolation=cv2.INTER_AREA if scale < 1 else cv2.INTER_LINEAR)
+        found = _search_scale(ref, small, cfg, blobs=False)
+        if found is not None:
+            res, box, how = found
+            res = dict(res, affine=res["affine"] / scale, pts=res["pts"].copy())
+            res["pts"][:, :3] /= scale
+            found = res, tuple(int(round(v / scale)) for v in box), f"{how}, at {scale:g} scale"
+    return found
+
+
+def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bool):
+    """The first verified candidate in this copy of the frame, or None."""
     pts, desc = features(make_detector(cfg.detector, cfg.frame_points), gray, cfg.frame_points)
     pairs = match(ref, desc, cfg) if desc is not None else np.zeros((0, 2), int)
     region_det = make_detector(cfg.detector, cfg.n_scene_points)
@@ -107,7 +130,7 @@ def _search(ref: Reference, gray: np.ndarray, cfg: VisionConfig):
             if found is not None:
                 return found, box, "vote peak, region described afresh"
             tried.append(cand)
-    for box in contrast_blobs(gray, cfg):
+    for box in contrast_blobs(gray, cfg) if blobs else ():
         x, y, bw, bh = box
         centre = np.array([x + bw / 2.0, y + bh / 2.0])
         if max(bw, bh) > small or any(
