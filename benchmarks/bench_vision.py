@@ -41,7 +41,7 @@ def _override(cfg: VisionConfig, items: list[str]) -> VisionConfig:
         name, _, text = item.partition("=")
         kind = type(getattr(cfg, name))
         changes[name] = (text.lower() in ("1", "true", "yes") if kind is bool else
-                         tuple(float(x) for x in text.split(",")) if kind is tuple else
+                         tuple(float(x) for x in text.split(",") if x) if kind is tuple else
                          kind(text))
     return replace(cfg, **changes)
 
