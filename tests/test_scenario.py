@@ -48,7 +48,9 @@ def test_scenario_key_rounds_to_the_grid():
 def test_detect_command_finds_the_ball(cli, tmp_path):
     code, out, err = cli("detect", "--ball", "1.2", "0.1", "--results", tmp_path)
     assert code == 0, err
-    assert "world position x=1.2" in out and "inliers" in out
+    # camera ranging (the default): millimetres off, not exact, so the number is parsed
+    x = float(out.split("world position x=")[1].split()[0])
+    assert abs(x - 1.2) < 0.05 and "(camera model)" in out and "inliers" in out
     (folder,) = tmp_path.glob("detect-ball-x1.20-y0.10-r0-orb-*")
     summary = json.loads((folder / "detection.json").read_text())
     assert summary["found"] and (folder / "Detection.xlsx").exists()

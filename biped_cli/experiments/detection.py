@@ -244,7 +244,7 @@ def _detection_dict(det: vision.Detection) -> dict:
 
 def _scene_points_what(det) -> str:
     """What the scene points in the console, detection.json and Fig 9.9 are."""
-    if det is None or det.search.endswith("whole-frame points"):
+    if det is None or "whole-frame points" in det.search:  # at any search scale
         return "scene points of the whole frame"
     return "scene points of the candidate region"
 
