@@ -40,7 +40,9 @@ def test_free_walk_reaches_the_ball_facing_it(walked):
     # it looked at the start and at every touchdown while walking, with its own pose
     looks = info["looks"]
     assert looks[0]["found"] and len(looks) >= info["strides"] - 1
-    assert any("idealised" in a for a in info["aids"])
+    assert info["ranging"] == "camera" and any("camera model" in a for a in info["aids"])
+    errors = [abs(k["range_error_m"]) for k in looks if k["found"]]
+    assert max(errors) < 0.1  # monocular ranging from the robot's own pose
 
 
 def test_free_walk_writes_every_output(walked):

@@ -18,14 +18,18 @@ from biped_cli.atomic import atomic_dir
 from biped_cli.config import Config, dump_yaml
 from biped_cli.experiments.detection import load_reference
 from biped_cli.experiments.runfolder import ensure_writable, now, write_metadata
-from biped_cli.locomotion.freeeyes import RANGING
+from biped_cli.locomotion.freeeyes import RANGINGS
 from biped_cli.locomotion.freemission import free_walk
 from biped_cli.locomotion.records import FreeWalkResult
 
-AIDS = ("no guide: the robot balances itself",
-        f"ranging: {RANGING}",
-        "sensors: encoders, IMU and sole force/CoP sensors with seeded noise and bias "
-        "(free.*_noise_*, free.imu_bias_deg)")
+
+def aids(config: Config) -> list[str]:
+    """What the free walk idealises or leaves out, for run.json and the outputs."""
+    return ["no guide: the robot balances itself",
+            f"ranging: {RANGINGS[config.vision.ranging]}",
+            "sensors: encoders, IMU, gyro and sole force/CoP sensors with seeded noise and bias "
+            "(free.*_noise_*, free.*_bias_*); the CoP is the simulator's contact solution plus "
+            "noise"]
 
 
 def folder_name(config: Config, xy) -> str:
@@ -62,7 +66,8 @@ def run_free_walk(config: Config, req, xy, push_ns: float | None, say) -> tuple[
     w = config.walk
     info = {"robot": w.robot, "guide": w.guide_mode, "trajectory": "free walker",
             "ball_xy_m": list(xy), "phase": "none", "stop_band_m": list(w.stop_band_m),
-            "stop_aim_m": config.free.stop_aim_m, "aids": list(AIDS)}
+            "stop_aim_m": config.free.stop_aim_m, "aids": aids(config),
+            "ranging": config.vision.ranging}
     say(f"free walk (robot {w.robot}, no guide): looking for the ball")
     result = free_walk(config, xy, load_reference(config.vision), push_ns)
     timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
@@ -71,7 +76,8 @@ def run_free_walk(config: Config, req, xy, push_ns: float | None, say) -> tuple[
         t0 = time.perf_counter()
         from biped_cli.outputs.freewalk import write_free_outputs
 
-        label = {"robot": w.robot, "guide": w.guide_mode, "ranging": RANGING}
+        label = {"robot": w.robot, "guide": w.guide_mode,
+                 "ranging": RANGINGS[config.vision.ranging]}
         write_free_outputs(tmp, result, label, xy, config.vision.ball_radius_m, w.gif_fps,
                            w.stop_band_m)
         timings["outputs_s"] = time.perf_counter() - t0

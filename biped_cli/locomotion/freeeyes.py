@@ -4,8 +4,10 @@ height and attitude from the encoders and the IMU).
 
 The frame is rendered from where the camera really is; the ball found in it is localized
 through the camera model at the *estimated* pose, so the ball's position carries the robot's
-own errors, in the robot's own (odometry) frame. The range comes from the renderer's depth
-buffer at the ball's pixel: an idealised range sensor, labelled so in every output.
+own errors, in the robot's own (odometry) frame. The range comes from the configured ranging
+(``vision.ranging``): the camera model (the ball's apparent size and the ray through its centre
+against the ground, at the estimated pose; the default), or the renderer's depth buffer, an
+idealised range sensor, labelled so in every output.
 """
 
 from __future__ import annotations
@@ -18,9 +20,10 @@ import numpy as np
 from biped_cli.config import Config
 from biped_cli.sim.freeworld import FreeWorld
 from biped_cli.sim.scene import CameraPose, SceneRenderer, camera_matrices
-from biped_cli.vision import features, localization
+from biped_cli.vision import features, localization, ranging
 
-RANGING = "depth buffer (idealised range sensor)"
+RANGINGS = {"camera": "camera model (apparent size and ground ray at the estimated pose)",
+            "depth": "depth buffer (an idealised range sensor)"}
 
 
 @dataclass(frozen=True)
@@ -34,12 +37,23 @@ class FreeLook:
     ball_est_xy_m: tuple[float, float] | None
     ball_true_xy_m: tuple[float, float] | None
     frame: np.ndarray  # RGB, for the film
+    range_est_m: float | None = None  # camera to ball centre, as ranged
+    range_true_m: float | None = None  # the true camera to the true ball centre
+
+    @property
+    def range_error_m(self) -> float | None:
+        """The ranging error alone (estimate minus truth, m)."""
+        if self.range_est_m is None or self.range_true_m is None:
+            return None
+        return self.range_est_m - self.range_true_m
 
     def record(self) -> dict:
         """The look as run.json has it."""
         est = None if self.ball_est_xy_m is None else [round(v, 4) for v in self.ball_est_xy_m]
+        err = self.range_error_m
         return {"t_s": round(self.t_s, 3), "expected_in_view": self.expected_in_view,
-                "found": self.found, "ball_est_xy_m": est}
+                "found": self.found, "ball_est_xy_m": est,
+                "range_error_m": None if err is None else round(err, 4)}
 
 
 def _whole(centre_px, radius_px: float, cfg) -> bool:
@@ -105,11 +119,14 @@ class FreeEyes:
         est = None
         if det is not None and not _whole(det.centre_px, det.radius_px, cfg):
             det = None  # a ball cut by the frame's edge: its centre is not where it seems
-        if det is not None:
-            xyz = localization.localize_ball(det.centre_px, det.radius_px, view, proj,
-                                             cfg.image_width, cfg.image_height,
-                                             cfg.ball_radius_m, shot.depth)
-            est = None if xyz is None else (float(xyz[0]), float(xyz[1]))
-        out = FreeLook(t_s, expected, est is not None, est, truth, shot.rgb)
+        rng = None if det is None else ranging.range_ball(
+            det.centre_px, det.radius_px, view, proj, cfg.image_width, cfg.image_height, cfg,
+            shot.depth)
+        if rng is not None:
+            est = (float(rng.world_xyz_m[0]), float(rng.world_xyz_m[1]))
+        true_range = None if ball is None or rng is None else float(
+            np.linalg.norm(np.asarray(ball) - np.asarray(eye)))
+        out = FreeLook(t_s, expected, est is not None, est, truth, shot.rgb,
+                       None if rng is None else float(rng.range_m), true_range)
         self.looks.append(out)
         return out

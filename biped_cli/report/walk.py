@@ -76,8 +76,9 @@ def _free_table(walks: list[dict], band) -> Table:
     return Table(("walks", "reached", "falls", "gap in band", "gap (m)",
                   "median |heading error| (deg)", "mean speed (m/s)", "pushed: reached"),
                  (row,), "The free walk (robot biped12: 12 DOF with ankle roll, beyond the "
-                 "thesis; no guide, it balances itself and turns; noisy sensors; range from "
-                 "the depth buffer, an idealised sensor).")
+                 "thesis; no guide, it balances itself and turns; noisy sensors; ranging: "
+                 f"{', '.join(sorted({str(r.get('ranging')) for r in walks}))}; "
+                 "depth is the renderer's depth buffer, an idealised sensor).")
 
 
 def _row(kind: str, runs: list[dict], band) -> tuple[str, ...]:
