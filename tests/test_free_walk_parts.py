@@ -184,3 +184,20 @@ def test_free_walk_settings_are_ranged():
 
 def test_foot_headings_follow_rot_z():
     assert rot_z(math.pi / 2) @ np.array([1.0, 0.0, 0.0]) == pytest.approx([0.0, 1.0, 0.0])
+
+
+@pytest.mark.parametrize("robot", ["thesis10", "biped12"])
+def test_the_generator_writes_both_shipped_copies(robot):
+    """urdf/tools/make_urdf.py builds each robot; the repository and package copies equal it."""
+    import importlib.util
+    from pathlib import Path
+
+    from biped_cli.sim.model import ROBOTS
+
+    root = Path(__file__).resolve().parent.parent
+    spec = importlib.util.spec_from_file_location("make_urdf", root / "urdf/tools/make_urdf.py")
+    gen = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(gen)  # the module writes nothing unless run as a script
+    text = gen.build(robot)
+    assert (root / "urdf" / ROBOTS[robot]).read_text() == text
+    assert resolve_urdf(None, robot).read_text() == text

@@ -162,7 +162,8 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
     folder = results / folder_name(config, xy)
     config, info = see(config, req, timings)
     w = config.walk
-    info.update(guide=w.guide_mode, trajectory=w.trajectory, ball_xy_m=list(xy), phase="none",
+    info.update(robot=w.robot, push=None, guide=w.guide_mode, trajectory=w.trajectory,
+                ball_xy_m=list(xy), phase="none",
                 stop_band_m=list(w.stop_band_m))
     if w.kick:  # asked for; tried only after a reached stop (then replaced by its record)
         info.update(kick=None, kick_roll_m=None, kick_fell=None)
