@@ -1,10 +1,11 @@
 """Bad input to every subcommand: one line on stderr, a non-zero exit, nothing else touched.
 
 Each case runs `biped ...` in-process from a fresh working folder holding the inputs (bad
-configs, stores, images, a file where a folder belongs). After it: a non-zero exit, exactly one
-line on stderr (C-level output included), no traceback, no file created or changed outside
-the results folder, and inside it nothing half-written: no hidden temporary, and no folder
-without its run.json.
+configs, stores, images, a file where a folder belongs). After it: the exit code the case names,
+exactly one line on stderr (C-level output included) holding the case's message, no traceback,
+no file created or changed outside the results folder, and inside it nothing half-written: no
+hidden temporary, and no folder without its run.json. Input refused before any work (exit 2 or
+3) leaves nothing at all in the results folder.
 """
 
 from __future__ import annotations
@@ -63,110 +64,186 @@ def _inputs(ws: Path) -> None:
     con.close()
 
 
+def _case(code: int, message: str, *args: str) -> tuple[tuple[str, ...], int, str]:
+    """A bad input: ``biped ARGS`` must exit ``code`` with ``message`` in its one stderr line."""
+    return args, code, message
+
+
+BALL = ("--ball", "1.5", "0")  # a ball the walk could reach: the case is about the other input
+UNPARSABLE_INT = "Input should be a valid integer"
+NOT_FINITE = "must be finite numbers, got"
+NOT_STORE = "is not a biped lookup store (not an SQLite database)"
+NOT_FILE = "is not a regular file"
+
+#: config file name -> the message its one stderr line must hold
+CONFIG_ERRORS = {
+    "not_yaml.yaml": "config file not_yaml.yaml is not valid YAML near line 2",
+    "unknown_key.yaml": "unknown key agent.learning_rate (known: alpha,",
+    "unknown_section.yaml": "unknown key robot (known: agent,",
+    "duplicate_key.yaml": "not valid YAML near line 3: duplicate key 'alpha'",
+    "deep.yaml": "not valid YAML near line 20: nested over 20 levels",
+    "huge.yaml": "config file huge.yaml is over 1000 kB",
+    "nan.yaml": "agent.alpha must be a finite number, got nan",
+    "inf.yaml": "agent.gamma must be a finite number, got inf",
+    "negative_seed.yaml": "run.seed must be in 0..9223372036853775807, got -3",
+    "list.yaml": "config file list.yaml must hold a mapping of sections",
+    "text_number.yaml": "agent.alpha must be a number, got 'fast'",
+    "states.yaml": "joints.hip.states must be in 2..10000, got 100000",
+    "records.yaml": "could record 1,674 rows (up to 536 moves an episode), over run.max_records",
+    "max_steps.yaml": "task.max_steps must be >= 1 or null, got -1",
+    "never_ends.yaml": "nothing ends an episode in this config",
+    "bad_scenario.yaml": "run.scenario must be 1-64 letters, digits, '_', '-' or '.', starting",
+    "alias_bomb.yaml": "unknown key a (known: agent,",
+}
+
 # size: the catalogue of bad inputs, one line each, grouped by class
 CASES = [
     # bad options
-    ("learn", "--joint", "hip", "--bogus"),
-    ("learn", "--joint", "hip", "--strides"),
-    ("learn", "--strides", "3", "extra-argument"),
-    ("execute", "--joint", "hip", "--strides", "3", "--table-strides"),
-    ("detect", "--detector", "brief"),
-    ("gait", "--colour", "red"),
-    ("config", "unexpected"),
-    ("reproduce", "--engine", "spark"),
-    ("reproduce", "--study", "chapter10", "--backend", "grid"),
-    ("reproduce", "--workbooks", "some", "--backend", "grid"),
-    ("reproduce", "--address", "127.0.0.1:1", "--backend", "grid"),
-    ("report", "--backend", "quantum"),
-    ("walk", "--guide", "rails"),
-    ("walk", "--trajectory", "teleport"),
-    ("walk", "--ball", "1.0"),
-    ("learn", "--joint", "hip", "--backend", "quantum"),
-    ("learn", "--joint", "hip", "--strides", "3", "--scenario", "auto", "--ball", "1", "x"),
+    _case(2, "No such option: --bogus", "learn", "--joint", "hip", "--bogus"),
+    # the option's value is missing, so the next option (--results) is read as it
+    _case(2, "Invalid value for '--strides'", "learn", "--joint", "hip", "--strides"),
+    _case(2, "unexpected extra argument(s) (extra-argument)",
+          "learn", "--joint", "hip", "--strides", "3", "extra-argument"),
+    _case(2, "Invalid value for '--table-strides'",
+          "execute", "--joint", "hip", "--strides", "3", "--table-strides"),
+    _case(2, "vision.detector is 'brief'; use one of orb, sift", "detect", "--detector", "brief"),
+    _case(2, "No such option: --colour", "gait", "--colour", "red"),
+    _case(2, "unexpected extra argument(s) (unexpected)", "config", "unexpected"),
+    _case(2, "--engine must be one of loky, ray, got 'spark'", "reproduce", "--engine", "spark"),
+    _case(2, "unknown study 'chapter10'; choose one of all, thesis, forgetting, walk",
+          "reproduce", "--study", "chapter10", "--backend", "grid"),
+    _case(2, "--workbooks must be one of all, first, none, got 'some'",
+          "reproduce", "--workbooks", "some", "--backend", "grid"),
+    _case(2, "--address needs --engine ray",
+          "reproduce", "--address", "127.0.0.1:1", "--backend", "grid"),
+    _case(2, "run.backend must be one of grid, pybullet, got 'quantum'",
+          "report", "--backend", "quantum"),
+    _case(2, "walk.guide must be sagittal or none, got 'rails'", "walk", "--guide", "rails", *BALL),
+    _case(2, "walk.trajectory must be tables or gait, got 'teleport'",
+          "walk", "--trajectory", "teleport", *BALL),
+    # one number, then the next option (--results) where the second belongs
+    _case(2, "Invalid value for '--ball'", "walk", "--ball", "1.0"),
+    _case(2, "run.backend must be one of grid, pybullet, got 'quantum'",
+          "learn", "--joint", "hip", "--backend", "quantum"),
+    _case(2, "Invalid value for '--ball'",
+          "learn", "--joint", "hip", "--strides", "3", "--scenario", "auto", "--ball", "1", "x"),
     # bad numbers: NaN, inf, negative, huge, non-numeric
-    ("learn", "--joint", "hip", "--strides", "0"),
-    ("learn", "--joint", "hip", "--strides", "-5"),
-    ("learn", "--joint", "hip", "--strides", "three"),
-    ("learn", "--joint", "hip", "--strides", "1e309"),
-    ("learn", "--joint", "hip", "--strides", "99999999999999999999999"),
-    ("learn", *HIP, "--seed", "-1"),
-    ("learn", *HIP, "--seed", "99999999999999999999"),
-    ("learn", *HIP, "--ball", "nan", "0"),
-    ("learn", *HIP, "--rotation", "inf"),
-    ("execute", *HIP, "--table-strides", "0"),
-    ("execute", *HIP, "--seed", "nan"),
-    ("detect", "--ball", "nan", "0"),
-    ("detect", "--ball", "-inf", "0"),
-    ("detect", "--rotation", "nan"),
-    ("detect", "--camera-height", "-1", "--camera-pitch", "10"),
-    ("detect", "--camera-height", "nan", "--camera-pitch", "10"),
-    ("reproduce", "--seeds", "0", "--backend", "grid"),
-    ("reproduce", "--jobs", "0", "--backend", "grid"),
-    ("reproduce", "--seeds", "nan", "--backend", "grid"),
-    ("reproduce", "--forgetting-seeds", "-2", "--backend", "grid"),
-    ("walk", "--ball", "inf", "0"),
-    ("walk", "--ball", "1.0", "nan"),
-    ("walk", "--seed", "-4"),
+    _case(2, "'--strides' / '-n': Input should be greater than or equal to 1",
+          "learn", "--joint", "hip", "--strides", "0"),
+    _case(2, "'--strides' / '-n': Input should be greater than or equal to 1",
+          "learn", "--joint", "hip", "--strides", "-5"),
+    _case(2, UNPARSABLE_INT, "learn", "--joint", "hip", "--strides", "three"),
+    _case(2, UNPARSABLE_INT, "learn", "--joint", "hip", "--strides", "1e309"),
+    _case(2, "--strides 99999999999999999999999 is over the limit of 1000000",
+          "learn", "--joint", "hip", "--strides", "99999999999999999999999"),
+    _case(2, "'--seed': Input should be greater than or equal to 0", "learn", *HIP, "--seed", "-1"),
+    _case(2, "run.seed is out of range, got 99999999999999999999",
+          "learn", *HIP, "--seed", "99999999999999999999"),
+    _case(2, f"'--ball': {NOT_FINITE} (nan, 0.0)", "learn", *HIP, "--ball", "nan", "0"),
+    _case(2, f"'--rotation': {NOT_FINITE} inf", "learn", *HIP, "--rotation", "inf"),
+    _case(2, "'--table-strides': Input should be greater than or equal to 1",
+          "execute", *HIP, "--table-strides", "0"),
+    _case(2, f"'--seed': {UNPARSABLE_INT}", "execute", *HIP, "--seed", "nan"),
+    _case(2, f"'--ball': {NOT_FINITE} (nan, 0.0)", "detect", "--ball", "nan", "0"),
+    _case(2, f"'--ball': {NOT_FINITE} (-inf, 0.0)", "detect", "--ball", "-inf", "0"),
+    _case(2, f"'--rotation': {NOT_FINITE} nan", "detect", "--rotation", "nan"),
+    _case(2, "--camera-height must be > 0, got -1.0",
+          "detect", "--camera-height", "-1", "--camera-pitch", "10"),
+    _case(2, f"'--camera-height': {NOT_FINITE} nan",
+          "detect", "--camera-height", "nan", "--camera-pitch", "10"),
+    _case(2, "'--seeds': Input should be greater than or equal to 1",
+          "reproduce", "--seeds", "0", "--backend", "grid"),
+    _case(2, "'--jobs': Input should be greater than or equal to 1",
+          "reproduce", "--jobs", "0", "--backend", "grid"),
+    _case(2, f"'--seeds': {UNPARSABLE_INT}", "reproduce", "--seeds", "nan", "--backend", "grid"),
+    _case(2, "'--forgetting-seeds': Input should be greater than or equal to 1",
+          "reproduce", "--forgetting-seeds", "-2", "--backend", "grid"),
+    _case(2, f"'--ball': {NOT_FINITE} (inf, 0.0)", "walk", "--ball", "inf", "0"),
+    _case(2, f"'--ball': {NOT_FINITE} (1.0, nan)", "walk", "--ball", "1.0", "nan"),
+    _case(2, "'--seed': Input should be greater than or equal to 0",
+          "walk", "--seed", "-4", *BALL),
     # bad names
-    ("learn", "--joint", "elbow", "--strides", "3", "--backend", "grid"),
-    ("learn", "--joint", "../hip", "--strides", "3", "--backend", "grid"),
-    ("learn", *HIP, "--scenario", "../../escape"),
-    ("learn", *HIP, "--scenario", ""),
-    ("learn", *HIP, "--scenario", ".hidden"),
-    ("execute", "--joint", "hip/knee", "--strides", "3", "--backend", "grid"),
+    _case(2, "unknown joint 'elbow'; choose one of hip, knee, ankle or all",
+          "learn", "--joint", "elbow", "--strides", "3", "--backend", "grid"),
+    _case(2, "unknown joint '../hip'",
+          "learn", "--joint", "../hip", "--strides", "3", "--backend", "grid"),
+    _case(2, "run.scenario must be 1-64 letters, digits, '_', '-' or '.', starting with a letter "
+          "or digit, got '../../escape'", "learn", *HIP, "--scenario", "../../escape"),
+    _case(2, "run.scenario must be 1-64 letters", "learn", *HIP, "--scenario", ""),
+    _case(2, "got '.hidden'", "learn", *HIP, "--scenario", ".hidden"),
+    _case(2, "unknown joint 'hip/knee'",
+          "execute", "--joint", "hip/knee", "--strides", "3", "--backend", "grid"),
     # configs: malformed, oversized, duplicate keys, deep, unknown keys, out of range
-    *[("learn", *HIP, "--config", name) for name in CONFIGS],
-    ("learn", *HIP, "--config", "latin1.yaml"),
-    ("learn", *HIP, "--config", "garbage.bin"),
-    ("learn", *HIP, "--config", "missing.yaml"),
-    ("learn", *HIP, "--config", "adir"),
-    ("learn", *HIP, "--config", "zero"),
-    ("learn", *HIP, "--config", "fifo"),
-    ("config", "--config", "not_yaml.yaml"),
-    ("config", "--config", "deep.yaml"),
-    ("config", "--config", "unknown_key.yaml"),
-    ("config", "--config", "zero"),
-    ("report", "--config", "duplicate_key.yaml"),
-    ("reproduce", "--config", "huge.yaml", "--backend", "grid"),
-    ("walk", "--config", "nan.yaml"),
-    ("detect", "--config", "unknown_section.yaml"),
-    ("execute", *HIP, "--config", "list.yaml"),
+    *[_case(2, message, "learn", *HIP, "--config", name)
+      for name, message in CONFIG_ERRORS.items()],
+    _case(2, "config file latin1.yaml is not valid YAML", "learn", *HIP, "--config", "latin1.yaml"),
+    _case(2, "config file garbage.bin is not valid YAML",
+          "learn", *HIP, "--config", "garbage.bin"),
+    _case(2, "config file missing.yaml does not exist",
+          "learn", *HIP, "--config", "missing.yaml"),
+    _case(2, f"config file adir {NOT_FILE}", "learn", *HIP, "--config", "adir"),
+    _case(2, f"config file zero {NOT_FILE}", "learn", *HIP, "--config", "zero"),
+    _case(2, f"config file fifo {NOT_FILE}", "learn", *HIP, "--config", "fifo"),
+    _case(2, CONFIG_ERRORS["not_yaml.yaml"], "config", "--config", "not_yaml.yaml"),
+    _case(2, CONFIG_ERRORS["deep.yaml"], "config", "--config", "deep.yaml"),
+    _case(2, CONFIG_ERRORS["unknown_key.yaml"], "config", "--config", "unknown_key.yaml"),
+    _case(2, f"config file zero {NOT_FILE}", "config", "--config", "zero"),
+    _case(2, CONFIG_ERRORS["duplicate_key.yaml"], "report", "--config", "duplicate_key.yaml"),
+    _case(2, CONFIG_ERRORS["huge.yaml"], "reproduce", "--config", "huge.yaml", "--backend", "grid"),
+    _case(2, CONFIG_ERRORS["nan.yaml"], "walk", "--config", "nan.yaml", *BALL),
+    _case(2, CONFIG_ERRORS["unknown_section.yaml"], "detect", "--config", "unknown_section.yaml"),
+    _case(2, CONFIG_ERRORS["list.yaml"], "execute", *HIP, "--config", "list.yaml"),
     # lookup stores: missing table, corrupt, foreign, not a file
-    ("execute", *HIP),
-    ("execute", *HIP, "--store", "corrupt.sqlite"),
-    ("execute", *HIP, "--store", "foreign.sqlite"),
-    ("learn", *HIP, "--store", "corrupt.sqlite"),
-    ("learn", *HIP, "--store", "foreign.sqlite"),
-    ("learn", *HIP, "--store", "garbage.bin"),
-    ("learn", *HIP, "--store", "adir"),
-    ("learn", *HIP, "--store", "zero"),
-    ("learn", *HIP, "--store", "fifo"),
-    ("learn", *HIP, "--results", "dangling"),
-    ("walk", "--store", "corrupt.sqlite"),
+    _case(3, "no stored hip table for scenario 'default' and this configuration in "
+          "results/lookup.sqlite; run `biped learn --joint hip --strides 3 --backend grid "
+          "--results results` first", "execute", *HIP),
+    _case(3, f"corrupt.sqlite {NOT_STORE}", "execute", *HIP, "--store", "corrupt.sqlite"),
+    _case(3, "foreign.sqlite is an SQLite database but not a biped lookup store",
+          "execute", *HIP, "--store", "foreign.sqlite"),
+    _case(3, f"corrupt.sqlite {NOT_STORE}", "learn", *HIP, "--store", "corrupt.sqlite"),
+    _case(3, "foreign.sqlite is an SQLite database but not a biped lookup store",
+          "learn", *HIP, "--store", "foreign.sqlite"),
+    _case(3, f"garbage.bin {NOT_STORE}", "learn", *HIP, "--store", "garbage.bin"),
+    _case(3, f"lookup store adir {NOT_FILE}", "learn", *HIP, "--store", "adir"),
+    _case(3, f"lookup store zero {NOT_FILE}", "learn", *HIP, "--store", "zero"),
+    _case(3, f"lookup store fifo {NOT_FILE}", "learn", *HIP, "--store", "fifo"),
+    _case(4, "cannot write results directory dangling: File exists",
+          "learn", *HIP, "--results", "dangling"),
+    # refused before the sighting, so no detect-* folder is written either
+    _case(3, f"corrupt.sqlite {NOT_STORE}", "walk", "--store", "corrupt.sqlite", *BALL),
     # images for detect --scene / --reference
-    ("detect", "--scene", "garbage.bin", "--reference", "REF"),
-    ("detect", "--scene", "empty.png", "--reference", "REF"),
-    ("detect", "--scene", "truncated.png", "--reference", "REF"),
-    ("detect", "--scene", "missing.png", "--reference", "REF"),
-    ("detect", "--scene", "adir", "--reference", "REF"),
-    ("detect", "--scene", "zero", "--reference", "REF"),
-    ("detect", "--scene", "fifo", "--reference", "REF"),
-    ("detect", "--scene", "dangling", "--reference", "REF"),
-    ("detect", "--scene", "REF", "--reference", "garbage.bin"),
-    ("detect", "--scene", "REF", "--reference", "empty.png"),
-    ("detect", "--scene", "REF", "--reference", "truncated.png"),
+    *[_case(2, f"scene image {name} cannot be read as an image",
+            "detect", "--scene", name, "--reference", "REF")
+      for name in ("garbage.bin", "empty.png", "truncated.png")],
+    *[_case(2, f"scene image {name} does not exist",
+            "detect", "--scene", name, "--reference", "REF")
+      for name in ("missing.png", "dangling")],
+    *[_case(2, f"scene image {name} {NOT_FILE}", "detect", "--scene", name, "--reference", "REF")
+      for name in ("adir", "zero", "fifo")],
+    *[_case(2, f"reference image {name} cannot be read as an image",
+            "detect", "--scene", "REF", "--reference", name)
+      for name in ("garbage.bin", "empty.png", "truncated.png")],
     # results (and other outputs) that cannot be written
-    ("learn", *HIP, "--results", "afile"),
-    ("learn", *HIP, "--results", "afile/below"),
-    ("execute", *HIP, "--results", "afile"),
-    ("detect", "--results", "afile"),
-    ("reproduce", "--backend", "grid", "--results", "afile"),
-    ("report", "--results", "afile"),
-    ("report", "--results", "missing-folder"),
-    ("report", "--results", "adir"),
-    ("walk", "--results", "afile"),
-    ("gait", "--out", "afile/gait.png"),
-    ("gait", "--out", "adir"),
+    _case(4, "cannot write results directory afile: File exists; pass --results DIR",
+          "learn", *HIP, "--results", "afile"),
+    _case(4, "cannot write results directory afile/below: Not a directory",
+          "learn", *HIP, "--results", "afile/below"),
+    # the missing table is found first: execute reads the store before it writes
+    _case(3, "no stored hip table", "execute", *HIP, "--results", "afile"),
+    _case(4, "cannot write into afile/detect-ball-x1.50-y0.00-r0-orb-",
+          "detect", "--results", "afile"),
+    _case(4, "cannot write results directory afile/seed-00: Not a directory",
+          "reproduce", "--backend", "grid", "--results", "afile"),
+    _case(2, "results folder afile is a file, not a folder", "report", "--results", "afile"),
+    _case(2, "results folder missing-folder does not exist; run `biped reproduce --results "
+          "missing-folder` first", "report", "--results", "missing-folder"),
+    _case(2, "no complete runs of this configuration (backend pybullet) under adir",
+          "report", "--results", "adir"),
+    _case(4, "cannot write results directory afile: File exists",
+          "walk", "--results", "afile", *BALL),
+    _case(4, "cannot write results directory afile: File exists; pass another --out FILE",
+          "gait", "--out", "afile/gait.png"),
+    _case(4, "cannot write gait plot to adir: Is a directory", "gait", "--out", "adir"),
 ]
 
 
@@ -188,14 +265,17 @@ def _snapshot(root: Path) -> dict[str, tuple]:
 
 
 def test_there_are_enough_cases_for_every_command():
-    commands = {case[0] for case in CASES}
+    commands = {args[0] for args, _, _ in CASES}
     assert commands == {"learn", "execute", "detect", "gait", "config", "reproduce", "report",
                         "walk"}
     assert len(CASES) >= 60
+    assert set(CONFIG_ERRORS) == set(CONFIGS)
 
 
-@pytest.mark.parametrize("args", CASES, ids=[" ".join(c)[:60] for c in CASES])
-def test_bad_input_is_one_line_and_touches_nothing(args, tmp_path, monkeypatch, capfd):
+@pytest.mark.parametrize(("args", "expected_code", "message"), CASES,
+                         ids=[" ".join(args)[:60] for args, _, _ in CASES])
+def test_bad_input_is_one_line_and_touches_nothing(args, expected_code, message, tmp_path,
+                                                   monkeypatch, capfd):
     from biped_cli.cli.main import main
 
     ws = tmp_path / "ws"
@@ -209,14 +289,17 @@ def test_bad_input_is_one_line_and_touches_nothing(args, tmp_path, monkeypatch, 
     before = _snapshot(ws)
     code = main(list(args))
     out, err = capfd.readouterr()
-    assert code != 0, (out, err)
+    assert code == expected_code, (out, err)
     assert "Traceback" not in err and "Traceback" not in out, err
     assert len(err.splitlines()) == 1, err
+    assert err.startswith("biped: error: ") and message in err, err
     after = _snapshot(ws)
     outside = {k for k in set(before) | set(after)
                if before.get(k) != after.get(k) and not k.startswith("results")}
     assert not outside, outside
     results = ws / "results"
+    if results.is_dir() and code in (2, 3):  # refused before any work: nothing written
+        assert not list(results.iterdir()), sorted(p.name for p in results.iterdir())
     if results.is_dir():
         assert not [p for p in results.rglob(".*")], "hidden temporaries left behind"
         for folder in (p for p in results.rglob("*") if p.is_dir()):

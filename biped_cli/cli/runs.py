@@ -196,7 +196,7 @@ def gait(
     from biped_cli.locomotion.gait import THESIS_GAIT
     from biped_cli.outputs.gait_plot import plot_gait
 
-    ensure_writable(out_file.parent)
+    ensure_writable(out_file.parent, "another --out FILE")
     out.print(f"wrote {plot_gait(THESIS_GAIT, out_file)}")
 
 

@@ -61,8 +61,10 @@ def write_reference(cfg: VisionConfig, path: Path = REFERENCE_PATH) -> Path:
 def read_image(path: Path, what: str) -> np.ndarray:
     """An image file as BGR(A); ConfigError if it is missing or unreadable."""
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise ConfigError(f"{what} image {path} does not exist")
+    if not path.is_file():  # a folder, a device (/dev/zero), a FIFO: reading could hang
+        raise ConfigError(f"{what} image {path} is not a regular file")
     image = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
     if image is None or image.size == 0:
         raise ConfigError(f"{what} image {path} cannot be read as an image")

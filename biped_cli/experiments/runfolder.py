@@ -42,8 +42,9 @@ def run_name(config: Config, joint: str, phase: str, strides: int) -> str:
     return f"{joint}-{phase}-{strides}-s{config.run.seed}-{digest}"
 
 
-def ensure_writable(results: Path) -> Path:
-    """Create ``results`` if needed; a one-line OutputError if it cannot be written."""
+def ensure_writable(results: Path, option: str = "--results DIR") -> Path:
+    """Create ``results`` if needed; a one-line OutputError, naming the ``option`` that sets
+    it, if it cannot be written."""
     results = Path(results)
     try:
         results.mkdir(parents=True, exist_ok=True)
@@ -53,7 +54,7 @@ def ensure_writable(results: Path) -> Path:
     except OSError as exc:
         reason = exc.strerror or type(exc).__name__
         raise OutputError(
-            f"cannot write results directory {results}: {reason}; pass --results DIR"
+            f"cannot write results directory {results}: {reason}; pass {option}"
         ) from None
     return results
 

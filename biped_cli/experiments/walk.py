@@ -35,6 +35,7 @@ from biped_cli.errors import (
 from biped_cli.experiments.detection import load_reference
 from biped_cli.experiments.runfolder import ensure_writable, now, write_metadata
 from biped_cli.experiments.scenario import sight, with_scenario
+from biped_cli.learning.store import LookupStore
 from biped_cli.locomotion import metrics
 from biped_cli.locomotion.curves import Reference, gait_reference
 from biped_cli.locomotion.gait import THESIS_GAIT, scaled
@@ -135,6 +136,8 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
     say = say or (lambda line: None)
     xy = check_ball(config, req.ball_xy)
     req = dataclasses.replace(req, ball_xy=xy)
+    if config.walk.trajectory == "tables":
+        LookupStore(req.store).check()  # a bad store is refused before the sighting's folder
     results = ensure_writable(req.results)
     started, timings = now(), {}
     # named by what was asked (the scenario comes from the sighting), so a plan knows it

@@ -46,7 +46,7 @@ def plot_gait(pattern: GaitPattern, path: str | os.PathLike[str]) -> Path:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp_name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     except OSError as exc:
-        raise OutputError(f"cannot write gait plot to {path}: {exc}") from exc
+        raise OutputError(f"cannot write gait plot to {path}: {exc.strerror or exc}") from exc
     try:
         with os.fdopen(fd, "wb") as handle:
             fig.savefig(handle, format="png", dpi=150)
@@ -54,6 +54,6 @@ def plot_gait(pattern: GaitPattern, path: str | os.PathLike[str]) -> Path:
     except BaseException as exc:
         Path(tmp_name).unlink(missing_ok=True)
         if isinstance(exc, OSError):
-            raise OutputError(f"cannot write gait plot to {path}: {exc}") from exc
+            raise OutputError(f"cannot write gait plot to {path}: {exc.strerror or exc}") from exc
         raise
     return path

@@ -159,6 +159,9 @@ def build_report(
     # ticks: before and after reading, each figure, five tables and studies, the two pages
     steps = iter(range(len(specs) + 9))
     tick = (lambda: progress(next(steps), len(specs) + 8)) if progress else (lambda: None)
+    if results.exists() and not results.is_dir():
+        raise NoRunsError(f"results folder {results} is a file, not a folder; pass the "
+                          "--results folder your runs went to")
     if not results.is_dir():
         raise NoRunsError(
             f"results folder {results} does not exist; run `biped reproduce --results {results}` "
