@@ -1,7 +1,7 @@
 """Chapter 8 of the report: the walks to the ball, from saved ``biped walk`` run folders.
 
 The thesis claims (8.1 step 8, 10.1) that the biped walks to the ball using the learned
-trajectories, stops at it, and re-localizes the ball at regular intervals. Each claim gets a
+trajectories, stops at it, and observes the ball at regular intervals (10.1). Each claim gets a
 verdict from the measured walks, and the ablation sets the strides built from the tables
 beside the continuous thesis gait they quantise.
 """
@@ -129,13 +129,15 @@ def _verdicts(tables: list[dict], band) -> Table:
 
     return Table(
         ("thesis claim", "measured", "verdict"),
-        (("walks to the ball using the learned trajectories (8.1 step 8, 10.1)",
+        (("“walks according to the trained trajectory from the previous step, and then walks "
+          "near to the identified object” (10.1)",
           f"{len(ok)} of {len(walked)} walks on the tables' strides reached it, no fall",
           verdict(len(ok), len(walked))),
-         ("stops at the ball (8.1 step 8)",
+         ("“as soon as bipedal reaches the ball it stops” (10.1)",
           f"{len(stops)} of {len(walked)} stopped {band[0]}-{band[1]} m short, ball untouched",
           verdict(len(stops), len(walked))),
-         ("re-localizes the ball at regular intervals (8.3)",
+         ("“observed at regular interval of time to avoid a collision” (10.1): the ball "
+          "re-localized at every touchdown",
           f"{len(looks)} looks in {strides} strides (one per touchdown), {found} found",
           verdict(found, len(looks)) if looks else "not measured")),
         "Verdicts from the walks on the tables' strides (sagittal guide).",
