@@ -4,8 +4,8 @@ A quotation is text of two words or more in double quotes ("..." or “...”) i
 (code blocks and `code` left out) or inside a string of a ``biped_cli/report`` module. Each
 must stand in ``tests/data/thesis_passages.yaml`` (the thesis's sentences we quote, by
 section), inside the cited section when a section number stands just before or after it
-(``8.1: "..."``, ``"..." (10.1)``, ``"...", 10.1``), unless it is one of ``OWN_WORDS`` (our headings and
-messages, quoted as such). The passages are checked against the thesis text when it is
+(``8.1: "..."``, ``"..." (10.1)``, ``"...", 10.1``), unless it is one of ``OWN_WORDS`` (our
+headings and messages, quoted as such). The passages are checked against the thesis text when it is
 reachable (``$BIPED_THESIS_TXT``, or ``../shared/thesis/thesis.txt`` beside the checkout).
 """
 
