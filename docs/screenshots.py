@@ -23,7 +23,8 @@ from pathlib import Path
 from matplotlib.image import imread, imsave
 
 from biped_cli.config import resolve
-from biped_cli.experiments.sweep import SweepOptions, execute_plan, plan
+from biped_cli.experiments.parallel import execute_plan
+from biped_cli.experiments.sweep import SweepOptions, plan
 from biped_cli.report.build import REPORT_HTML, build_report
 
 TOOLS = ("libreoffice", "pdftoppm", "chromium")

@@ -153,3 +153,15 @@ def test_sphere_centre_pixel_undoes_the_off_axis_outline_shift(renderer):
     mid = localization.sphere_centre_pixel(c[0], c[1], 30.0, shot.projection, CFG.image_width,
                                            CFG.image_height)
     assert np.allclose(mid, c)
+
+
+def test_shipped_scene_assets_are_what_write_assets_makes(tmp_path):
+    """biped_cli/data's ball and ground files rebuild exactly (PNGs: the same pixels)."""
+    written = scene_assets.write_assets(tmp_path)
+    for name, path in written.items():
+        shipped = scene_assets.DATA_DIR / name
+        if name.endswith(".png"):
+            assert np.array_equal(cv2.imread(str(path), cv2.IMREAD_UNCHANGED),
+                                  cv2.imread(str(shipped), cv2.IMREAD_UNCHANGED)), name
+        else:
+            assert path.read_bytes() == shipped.read_bytes(), name

@@ -5,6 +5,6 @@ detectors from the table in ``biped_cli.config.vision``; ``reference``, ``candid
 ``matching``, ``msac`` and ``silhouette`` are its steps; ``localization`` maps pixels to the
 world; ``drawing`` renders the thesis figures from a ``Detection``. Modules here import only
 numpy, OpenCV and ``biped_cli.config``, ``errors``, ``atomic`` and ``assets``
-(``tests/test_vision_layout.py`` checks it); running a detection and writing its outputs is
+(``tests/test_layout.py`` checks it); running a detection and writing its outputs is
 ``biped_cli.experiments.detection``.
 """
