@@ -12,6 +12,7 @@ import biped_cli.config as config_mod
 from biped_cli.envs.physics import PyBulletJointEnv
 from biped_cli.errors import ConfigError, ModelError
 from biped_cli.learning.columns import PHYSICS_COLUMNS
+from biped_cli.sim.model import JOINT_NAMES
 
 CONFIG = config_mod.resolve(None)
 JOINTS = ("hip", "knee", "ankle")
@@ -108,13 +109,14 @@ def test_an_unstable_move_is_reported_and_undone():
     try:
         env.reset(seed=0)
         env.step(1)
-        before = env.sim.joint_angles_deg()
+        before = {n: env.sim.joint_angle_deg(n) for n in JOINT_NAMES}
         env.physics = replace(env.physics, torso_tilt_limit_deg=1e-6)  # any tilt is a fall
         s, _, done, _, info = env.step(1)
         assert (s, done, info["stable"]) == (1, False, False)
         # the fall is recorded where it was detected, on the way from index 1 to 2
         assert env.grid_deg[1] - 0.5 < info["measure"]["measured_deg"] < env.grid_deg[2] + 0.5
-        assert env.sim.joint_angles_deg() == before  # restored to the last stable state
+        after = {n: env.sim.joint_angle_deg(n) for n in JOINT_NAMES}
+        assert after == before  # restored to the last stable state
     finally:
         env.close()
 

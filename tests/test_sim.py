@@ -17,6 +17,11 @@ from biped_cli.sim.stability import signed_distance
 PHYSICS = PhysicsConfig()
 
 
+def angles_deg(sim: Simulator) -> dict[str, float]:
+    """Every actuated joint's measured angle (deg), by URDF name."""
+    return {n: sim.joint_angle_deg(n) for n in JOINT_NAMES}
+
+
 def standing(sim: Simulator, leg_deg=(0.0, 0.0, 0.0, 0.0, 0.0)) -> dict[str, float]:
     pose = {
         **dict(zip(leg_joint_names("left"), leg_deg)),
@@ -34,11 +39,12 @@ def test_zmp_of_a_static_pose_is_the_com_projection(leg_deg):
         zmps = []
         for _ in range(24):
             sim.step(1)
-            zmps.append(sim.zmp())
+            zmps.append(sim.support_state()[0])
         com = sim.center_of_mass()
+        zmp, _, margin = sim.support_state()
         assert np.linalg.norm(np.mean(zmps, axis=0) - com[:2]) < 0.01
-        assert np.linalg.norm(sim.zmp() - com[:2]) < 0.01
-        assert sim.support_margin() > 0.01
+        assert np.linalg.norm(zmp - com[:2]) < 0.01
+        assert margin > 0.01
 
 
 def test_a_pose_that_tips_over_is_detected():
@@ -47,10 +53,10 @@ def test_a_pose_that_tips_over_is_detected():
         standing(sim, (0, 0, 0, 0, -25))
         sim.step(2)
         com = sim.center_of_mass()
-        assert signed_distance(com[:2], sim.support_polygon()) < 0  # statically unstable
+        assert signed_distance(com[:2], sim.support_state()[1]) < 0  # statically unstable
         sim.step(480)
         _, tilt = sim.torso_pose()
-        assert tilt > PHYSICS.torso_tilt_limit_deg or sim.support_margin() < PHYSICS.zmp_margin_m
+        assert tilt > PHYSICS.torso_tilt_limit_deg or sim.support_state()[2] < PHYSICS.zmp_margin_m
 
 
 def _rollout(sim: Simulator) -> list[list[float]]:
@@ -59,7 +65,7 @@ def _rollout(sim: Simulator) -> list[list[float]]:
     for k in range(6):
         sim.set_targets({"left_hip_roll": 2.0 * k, "right_hip_roll": 2.0 * k})
         sim.step(30)
-        trace.append(list(sim.joint_angles_deg().values()) + list(sim.torso_pose()[0]))
+        trace.append(list(angles_deg(sim).values()) + list(sim.torso_pose()[0]))
     return trace
 
 
@@ -76,30 +82,27 @@ def test_restore_replays_exactly():
         t0 = sim.sim_time_s
         sim.set_targets({"left_hip_roll": 8.0})
         sim.step(90)
-        first = sim.joint_angles_deg()
+        first = angles_deg(sim)
         sim.restore(handle)
         assert sim.sim_time_s == t0
         sim.set_targets({"left_hip_roll": 8.0})
         sim.step(90)
-        assert sim.joint_angles_deg() == first
+        assert angles_deg(sim) == first
 
 
 def test_named_queries_are_consistent():
     with Simulator(PHYSICS) as sim:
         standing(sim)
         sim.step(120)
-        angles = sim.joint_angles_deg()
-        assert list(angles) == list(JOINT_NAMES)
-        assert sim.joint_angle_deg("left_knee_pitch") == angles["left_knee_pitch"]
-        assert abs(sim.joint_velocity("left_knee_pitch")) < 0.1
+        assert sim.max_joint_speed() < 0.1  # settled
         cap = PHYSICS.effort_limits_n_m.ankle_pitch
         assert abs(sim.joint_torque("right_ankle_pitch")) <= cap + 1e-6
-        assert sim.torso_height() == pytest.approx(0.96, abs=0.01)
+        assert sim.torso_pose()[0][2] == pytest.approx(0.96, abs=0.01)
         assert {c.link for c in sim.foot_contacts()} == {"left_foot", "right_foot"}
         assert sum(c.normal_force_n for c in sim.foot_contacts()) == pytest.approx(
             41.59 * PHYSICS.gravity_mps2, rel=0.05
         )
-        assert len(sim.support_polygon()) >= 4
+        assert len(sim.support_state()[1]) >= 4
         assert sim.joint_limits_deg("left_hip_pitch")[0] == pytest.approx(-45.0)
 
 

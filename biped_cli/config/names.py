@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import re
 
-from biped_cli.errors import ConfigError
-
 NAME_RE = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}")
 NAME_RULE = "1-64 letters, digits, '_', '-' or '.', starting with a letter or digit"
 #: The largest seed: SQLite stores it as a signed 64-bit integer, and a sweep adds to it.
@@ -22,11 +20,3 @@ def name_problems(what: str, name: object) -> list[str]:
     if not isinstance(name, str) or not NAME_RE.fullmatch(name):
         return [f"{what} must be {NAME_RULE}, got {name!r}"]
     return []
-
-
-def check_name(what: str, name: object) -> str:
-    """``name`` if it is a valid path/key name, else a ConfigError saying the rule."""
-    problems = name_problems(what, name)
-    if problems:
-        raise ConfigError(problems[0])
-    return name

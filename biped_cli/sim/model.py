@@ -13,7 +13,8 @@ from pathlib import Path
 from biped_cli.assets import urdf_path
 from biped_cli.errors import ModelError
 
-LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee_pitch", "ankle_pitch")
+PITCH_JOINTS = ("hip_pitch", "knee_pitch", "ankle_pitch")  # a leg's sagittal joints, hip down
+LEG_JOINTS = ("hip_yaw", "hip_roll", *PITCH_JOINTS)
 SIDES = ("left", "right")
 JOINT_NAMES = tuple(f"{side}_{j}" for side in SIDES for j in LEG_JOINTS)
 REQUIRED_LINKS = ("left_foot", "right_foot", "camera_link")

@@ -225,13 +225,6 @@ class SceneRenderer:
                              rotation_deg=float(rotation_deg))
 
 
-def render_scene(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
-                 camera: CameraPose | None = None) -> RenderedScene:
-    """Render one frame in a fresh headless client (use SceneRenderer for many frames)."""
-    with SceneRenderer(cfg, camera) as renderer:
-        return renderer.render(ball_xy, rotation_deg)
-
-
 def render_reference(cfg: VisionConfig, renderer: SceneRenderer | None = None) -> np.ndarray:
     """A frontal close-up of the ball as BGRA (alpha marks the ball), cropped to the ball."""
     own = renderer is None

@@ -76,7 +76,6 @@ class Simulator:
         self._targets: dict[str, float] = {}
         self._saved: dict[int, tuple[dict[str, float], int]] = {}
         self._steps = 0
-        self.steps_taken = 0  # every step ever taken; unlike sim_time_s, not restored
         self._guide = None
 
     # ----------------------------------------------------------------- set-up
@@ -166,10 +165,6 @@ class Simulator:
         self._targets.update({n: float(d) for n, d in angles_deg.items()})
         self._command(list(angles_deg))
 
-    def target_deg(self, name: str) -> float:
-        """The angle (deg) a joint is currently commanded to."""
-        return self._targets[self._joint_name(name)]
-
     def _command(self, names: list[str]) -> None:
         ph = self.physics
         for n in names:
@@ -190,7 +185,6 @@ class Simulator:
         for _ in range(n):
             step()
         self._steps += n
-        self.steps_taken += n
 
     @property
     def sim_time_s(self) -> float:
@@ -217,18 +211,9 @@ class Simulator:
             self._p.removeState(handle)
 
     # ---------------------------------------------------------------- queries
-    def joint_angles_deg(self) -> dict[str, float]:
-        """Measured angle (deg) of every actuated joint, by URDF name."""
-        states = self._p.getJointStates(self._robot, self._indices)
-        return {n: math.degrees(s[0]) for n, s in zip(JOINT_NAMES, states)}
-
     def joint_angle_deg(self, name: str) -> float:
         """Measured angle (deg) of one joint."""
         return math.degrees(self._p.getJointState(self._robot, self.joint_index(name))[0])
-
-    def joint_velocity(self, name: str) -> float:
-        """Measured angular velocity (rad/s) of one joint."""
-        return self._p.getJointState(self._robot, self.joint_index(name))[1]
 
     def max_joint_speed(self) -> float:
         """Largest absolute joint velocity (rad/s) over all actuated joints."""
@@ -249,10 +234,6 @@ class Simulator:
         """Torso linear (m/s) and angular (rad/s) velocity, world frame."""
         lin, ang = self._p.getBaseVelocity(self._robot)
         return np.array(lin), np.array(ang)
-
-    def torso_height(self) -> float:
-        """Height (m) of the torso origin above the ground."""
-        return self._p.getBasePositionAndOrientation(self._robot)[0][2]
 
     def link_position(self, link: str) -> np.ndarray:
         """World position (m) of a link's centre of mass."""
@@ -284,20 +265,6 @@ class Simulator:
             if c[9] > 0.0
         ]
 
-    def zmp(self) -> np.ndarray | None:
-        """ZMP (x, y) as the centre of pressure of the ground normal forces; None if airborne."""
-        contacts = self.foot_contacts()
-        if not contacts:
-            return None
-        return stability.center_of_pressure(
-            np.array([c.position for c in contacts]), np.array([c.normal_force_n for c in contacts])
-        )
-
-    def support_polygon(self) -> np.ndarray:
-        """Convex hull (counter-clockwise (x, y) vertices) of the ground contact points."""
-        contacts = self.foot_contacts()
-        return stability.convex_hull(np.array([c.position[:2] for c in contacts]).reshape(-1, 2))
-
     def support_state(self) -> tuple[np.ndarray | None, np.ndarray, float]:
         """ZMP, support polygon and signed margin (m, + inside) from one contact query."""
         contacts = self.foot_contacts()
@@ -308,10 +275,6 @@ class Simulator:
         hull = stability.convex_hull(pts[:, :2])
         margin = float("-inf") if zmp is None else stability.signed_distance(zmp, hull)
         return zmp, hull, margin
-
-    def support_margin(self) -> float:
-        """Signed distance (m) of the ZMP to the support polygon's edge: + inside, -inf airborne."""
-        return self.support_state()[2]
 
     def camera_pose(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Camera position, viewing direction and up vector (world frame) of `camera_link`."""
