@@ -1,6 +1,7 @@
 """Joint environments: one Gymnasium interface (``base``), two backends — the thesis's grid
-replica (``grid``) and the PyBullet biped balanced on one leg (``physics``), registered with
-Gymnasium on import (``registration``: ``gymnasium.make("biped/Joint-v0", joint="hip")``). May
+replica (``grid``) and the PyBullet biped balanced on one leg (``physics``), the picture
+``render()`` draws of a grid state (``picture``), registered with
+Gymnasium on import (``registration``: ``gymnasium.make("biped/Hip-v0", backend="grid")``). May
 import ``sim``, ``vision``, ``config`` and the foundation modules; never ``learning`` or above.
 """
 
@@ -12,6 +13,7 @@ from biped_cli.config import resolve
 from biped_cli.envs.base import JointEnv, Move
 from biped_cli.envs.grid import GridJointEnv, grid_deg
 from biped_cli.envs.registration import env_id, register_envs
+from biped_cli.errors import ConfigError
 
 BACKENDS = ("grid", "pybullet")
 
@@ -46,14 +48,34 @@ def make_env(
 
 def make_joint_env(
     joint: str = "hip",
-    backend: str = "grid",
+    backend: str | None = None,
     config: str | Path | None = None,
     seed: int | None = None,
     leg: str | None = None,
+    render_mode: str | None = None,
 ) -> JointEnv:
-    """The Gymnasium entry point: ``joint``'s env from the thesis config (``config``: YAML)."""
+    """The Gymnasium entry point: ``joint``'s env from the thesis config (``config``: YAML).
+
+    ``backend`` is required: ``"pybullet"`` (the physics biped, the CLI's default) or
+    ``"grid"`` (the thesis's MATLAB replica), so a script never gets one while meaning the
+    other. ``render_mode="rgb_array"``: ``render()`` returns an RGB image of the state.
+    """
+    if backend not in BACKENDS:
+        raise ConfigError(
+            f"biped's joint environments need backend='pybullet' (the physics biped, the CLI's "
+            f"default) or backend='grid' (the thesis's MATLAB replica), got {backend!r}: e.g. "
+            f"gymnasium.make({env_id(joint)!r}, backend='pybullet')"
+        )
+    if render_mode not in (None, *JointEnv.metadata["render_modes"]):
+        raise ConfigError(f"render_mode must be one of {JointEnv.metadata['render_modes']} or "
+                          f"None, got {render_mode!r}")
     run = {"backend": backend, "seed": seed, "leg": leg}
-    return make_env(resolve(None if config is None else Path(config), {"run": run}), joint)
+    env = make_env(resolve(None if config is None else Path(config), {"run": run}), joint)
+    env.render_mode = render_mode
+    return env
+
+
+make_joint_env.metadata = JointEnv.metadata  # gymnasium.make checks render_mode against it
 
 
 register_envs()

@@ -16,6 +16,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from biped_cli.envs.picture import grid_picture
+
 
 @dataclass(frozen=True)
 class Move:
@@ -34,9 +36,11 @@ class JointEnv(gym.Env):
     action values {0, 1} are index steps). ``info`` carries ``forced`` (the stay rule pushed the
     joint on), ``stable`` and, from a physics backend, ``measure`` (commanded and measured
     angle, ZMP, support margin, torque, simulated time: ``learning.columns.PHYSICS_COLUMNS``).
+    ``render_mode="rgb_array"``: ``render()`` returns an RGB picture of the state (``_picture``).
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
+    render_mode: str | None = None
 
     def __init__(
         self,
@@ -76,7 +80,15 @@ class JointEnv(gym.Env):
         """Drive the joint from grid index ``state`` toward ``target``; report where it got."""
         raise NotImplementedError
 
+    def _picture(self) -> np.ndarray:
+        """The state as an RGB image (H, W, 3); a simulator backend shows its robot instead."""
+        return grid_picture(self.grid_deg, self._state, self.goal)
+
     # -- Gymnasium API -------------------------------------------------------------------
+    def render(self):
+        """The RGB picture of the current state for ``render_mode="rgb_array"``, else None."""
+        return self._picture() if self.render_mode == "rgb_array" else None
+
     @property
     def state(self) -> int:
         """Current 0-based grid index."""

@@ -18,6 +18,7 @@ import numpy as np
 from biped_cli.config.physics import PhysicsConfig
 from biped_cli.envs.base import JointEnv, Move
 from biped_cli.envs.grid import grid_deg
+from biped_cli.envs.picture import HEIGHT, WIDTH
 from biped_cli.errors import ConfigError, ModelError
 from biped_cli.sim.simulator import Simulator
 from biped_cli.sim.stability import is_stable, sagittal_margin
@@ -26,6 +27,7 @@ from biped_cli.sim.stability import is_stable, sagittal_margin
 #: 170 kB). With steps of 0 or +1 a run needs about one per grid state; beyond the cap each
 #: new state is saved, used and freed.
 MAX_KEPT_STATES = 256
+PICTURE_SIZE = (WIDTH, HEIGHT)  # render(): the same size as the grid backend's picture
 #: Kinematic balancing step: about one over the CoM height, a full correction per iteration.
 _FULL_GAIN_RAD_PER_M = 1.2
 
@@ -274,6 +276,10 @@ class PyBulletJointEnv(JointEnv):
         if handle not in self._kept:
             self.sim.forget(handle)
             self._balance_deg.pop(handle, None)
+
+    def _picture(self) -> np.ndarray:
+        """The robot balancing on its support leg, seen from its right side."""
+        return self.sim.render_side(*PICTURE_SIZE, distance_m=2.6, ahead_m=0.0)
 
     def close(self) -> None:
         """Release the physics client."""

@@ -2,14 +2,18 @@
 
 Importing ``biped_cli.envs`` registers ``biped/Joint-v0`` (any joint the config names, chosen by
 ``joint=``) and one id per thesis joint, ``biped/Hip-v0``, ``biped/Knee-v0``, ``biped/Ankle-v0``.
-``biped_cli.envs.make_joint_env`` builds them; its keyword arguments choose the backend (``grid``
-or ``pybullet``), a YAML config layered over the thesis defaults, the run seed and the leg;
-everything else comes from the config, as for a run::
+``biped_cli.envs.make_joint_env`` builds them. Its keyword arguments: ``backend``, required
+(``"pybullet"``, the physics biped the CLI runs by default, or ``"grid"``, the thesis's MATLAB
+replica: an id never picks one silently), a YAML ``config`` layered over the thesis defaults,
+the run ``seed``, the ``leg`` and ``render_mode`` (``"rgb_array"``: the robot from its side on
+pybullet, a picture of the grid state on grid); everything else comes from the config, as for
+a run::
 
     import gymnasium, biped_cli.envs
     env = gymnasium.make("biped/Joint-v0", joint="knee", backend="grid")
+    env = gymnasium.make("biped/Hip-v0", backend="pybullet", render_mode="rgb_array")
 
-``gymnasium.make("biped_cli.envs:biped/Hip-v0")`` imports the module itself first.
+``gymnasium.make("biped_cli.envs:biped/Hip-v0", backend=...)`` imports the module itself first.
 """
 
 from __future__ import annotations

@@ -284,6 +284,19 @@ class Simulator:
         m = np.array(self._p.getMatrixFromQuaternion(state[5])).reshape(3, 3)
         return np.array(state[4]), m[:, 0], m[:, 2]
 
+    def render_side(self, width: int, height: int, distance_m: float = 2.6,
+                    ahead_m: float = 0.4) -> np.ndarray:
+        """An RGB frame (H, W, 3) of the robot from its right side, looking at a point
+        ``ahead_m`` in front of its torso (walking to the right), from ``distance_m`` away."""
+        p = self._p
+        x = float(p.getBasePositionAndOrientation(self._robot)[0][0])
+        target = [x + ahead_m, 0.0, 0.55]
+        view = p.computeViewMatrix([target[0], -distance_m, 0.75], target, [0, 0, 1])
+        proj = p.computeProjectionMatrixFOV(50.0, width / height, 0.05, 20.0)
+        rgba = p.getCameraImage(width, height, viewMatrix=view, projectionMatrix=proj,
+                                renderer=p.ER_TINY_RENDERER, shadow=0)[2]
+        return np.asarray(rgba, np.uint8).reshape(height, width, 4)[..., :3].copy()
+
     def close(self) -> None:
         """Disconnect the client; the simulator is unusable afterwards."""
         if getattr(self, "_p", None) is not None:
