@@ -97,7 +97,7 @@ def reproduce(
     def failure(f) -> None:  # as it happens: the sweep goes on
         err.print(f"biped: {f.line()}", markup=False, highlight=False, soft_wrap=True)
 
-    with progress_bar(None, "runs", quiet, unit="runs") as progress:
+    with progress_bar(None, "runs", quiet, unit="runs", lines=True) as progress:
         steps = (lambda d, n: progress(d, n, "report", "steps")) if progress else None
         summary = run_sweep(cfg, opts, progress, where if report else None, None, steps,
                             on_failure=failure)
@@ -135,11 +135,13 @@ def report_cmd(
         why = why.removeprefix(f"{folder}/")  # the file, named inside its folder
         err.print(f"biped: warning: skipped damaged run folder {folder}: {why}",
                   markup=False, highlight=False, soft_wrap=True)
-    if not quiet and outcome.walks and not outcome.runs:
+    if quiet:
+        return
+    if outcome.walks and not outcome.runs:
         out.print(f"{outcome.walks} walks, no chapter-9 runs: the walk section only")
-    elif not quiet:
+    else:
         out.print(
             f"{outcome.runs} runs, {outcome.seeds} seed(s): {outcome.holds} of "
             f"{outcome.compared} thesis values hold; {outcome.figures} figures"
         )
-        out.print(f"wrote {outcome.out}")
+    out.print(f"wrote {outcome.out}")  # whatever it holds, say where

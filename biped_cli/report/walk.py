@@ -19,7 +19,7 @@ from biped_cli.experiments.runfolder import RUN_JSON, load_run
 from biped_cli.learning.records import DamagedRunError
 from biped_cli.outputs.plots import save_figure
 from biped_cli.report.doc import Block, Figure, Heading, Para, Table
-from biped_cli.report.fmt import fmt
+from biped_cli.report.fmt import fixed, sci
 
 WALK_FIG = "fig_ch8_walk_gaps.png"
 _NUMBERS = ("stop_gap_m", "distance_walked_m", "speed_mps", "tracking_rms_deg",
@@ -93,9 +93,11 @@ def _row(kind: str, runs: list[dict], band) -> tuple[str, ...]:
     return (
         kind, str(len(runs)), str(sum(r["outcome"] == "reached" for r in runs)),
         str(sum(r.get("falls", 0) for r in runs)), f"{in_band}/{len(walked)}",
-        f"{fmt(gaps.mean()) if gaps.size else '–'} ± {fmt(gaps.std()) if gaps.size else '–'}",
-        fmt(mean("distance_walked_m")), fmt(mean("speed_mps")),
-        fmt(mean("tracking_rms_deg")), fmt(mean("reference_jerk_deg_s3")),
+        # one precision per quantity: mm for lengths, speeds; 0.01 deg; 3 digits for the jerk
+        f"{fixed(gaps.mean() if gaps.size else None, 3)} ± "
+        f"{fixed(gaps.std() if gaps.size else None, 3)}",
+        fixed(mean("distance_walked_m"), 3), fixed(mean("speed_mps"), 3),
+        fixed(mean("tracking_rms_deg"), 2), sci(mean("reference_jerk_deg_s3")),
     )
 
 
