@@ -41,6 +41,8 @@ def _block_commands(body: str) -> list[str]:
 
 def _argv(line: str) -> list[str]:
     argv = shlex.split(line)
+    while re.fullmatch(r"[A-Z_]+=\S*", argv[0]):  # VAR=value before the command
+        argv.pop(0)
     argv[0] = argv[0].removeprefix(".venv/bin/")
     return argv
 
@@ -175,6 +177,16 @@ def test_every_inline_biped_command_parses(argv):
 def _make_targets() -> set[str]:
     text = (ROOT / "Makefile").read_text(encoding="utf-8")
     return set(re.findall(r"^([a-z][\w.-]*):", text, flags=re.M))
+
+
+def test_the_cluster_commands_are_the_token_set_up_the_cluster_test_does():
+    """tests/test_cluster_auth.py runs these on this machine's address; the README shows them."""
+    ray = [" ".join(argv) for _, argv in SHOWN if argv[0] == "ray"]
+    assert ray[0] == "ray get-auth-token --generate"  # before any node starts
+    assert any(c.startswith("ray start --head") for c in ray)
+    assert any(c.startswith("ray start --address=") for c in ray)
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert "~/.ray/auth_token" in text and "RAY_AUTH_TOKEN_PATH=" in text
 
 
 def test_every_make_target_shown_exists():

@@ -1,4 +1,4 @@
-"""Every quotation of the thesis in README.md, docs/*.md and the report is the thesis's own words.
+"""Every quotation of the thesis in README.md, docs/*.md and the report is the thesis's words.
 
 A quotation is text of two words or more in double quotes ("..." or “...”) in Markdown prose
 (code blocks and `code` left out) or inside a string of a ``biped_cli/report`` module. Each
@@ -37,6 +37,7 @@ OWN_WORDS = {
     "394 scene points of the candidate region",  # detect's output
     "bottom-left corner",  # detection.json's key, described
     "does their number hold?",  # report/compare.py: the question the comparison answers
+    "Token authentication is enabled but no authentication token was found",  # Ray's message
 }
 
 _QUOTE = re.compile(r'["“]([^"“”\n]+?)["”]')

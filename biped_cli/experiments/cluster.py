@@ -238,8 +238,16 @@ def _connect(ray, address: str | None, jobs: int | None) -> bool:
     try:
         ray.init(address=address, include_dashboard=False, log_to_driver=False, **local)
     except (ConnectionError, ValueError, RuntimeError) as exc:
-        raise SweepError(f"cannot join the Ray cluster at {address}: {_one_line(exc)}") from None
+        hint = AUTH_HINT if type(exc).__name__ == "AuthenticationError" else ""
+        raise SweepError(
+            f"cannot join the Ray cluster at {address}: {_one_line(exc)}{hint}"
+        ) from None
     return True
+
+
+#: what a driver refused by a token-authenticated cluster needs (README "Running on a cluster")
+AUTH_HINT = ("; copy the cluster's token (`ray get-auth-token` on the head) to ~/.ray/auth_token "
+             "here, or to a file RAY_AUTH_TOKEN_PATH names")
 
 
 # size: the driver's loop (submit within the limit, wait, write back, report) reads best whole
