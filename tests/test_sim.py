@@ -176,3 +176,11 @@ def test_urdf_lacking_the_camera_is_a_model_error(tmp_path):
     bad.write_text(text)
     with pytest.raises(ModelError, match="lacks link camera_link"):
         Simulator(replace(PHYSICS, urdf=str(bad)))
+
+
+def test_other_side():
+    from biped_cli.sim.model import other_side
+
+    assert (other_side("left"), other_side("right")) == ("right", "left")
+    with pytest.raises(ValueError):
+        other_side("middle")

@@ -20,6 +20,7 @@ from biped_cli.envs.base import JointEnv, Move
 from biped_cli.envs.grid import grid_deg
 from biped_cli.envs.picture import HEIGHT, WIDTH
 from biped_cli.errors import ConfigError, ModelError
+from biped_cli.sim.model import other_side
 from biped_cli.sim.simulator import Simulator
 from biped_cli.sim.stability import is_stable, sagittal_margin
 
@@ -115,7 +116,7 @@ class PyBulletJointEnv(JointEnv):
         swing = self.joint_name.split("_", 1)[0]
         support = ph.support_leg
         if support == "auto":
-            support = "right" if swing == "left" else "left"
+            support = other_side(swing)
         if support == swing:
             raise ConfigError(
                 f"physics.support_leg {support!r} cannot carry the robot while its own "

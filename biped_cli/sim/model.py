@@ -20,6 +20,11 @@ JOINT_NAMES = tuple(f"{side}_{j}" for side in SIDES for j in LEG_JOINTS)
 REQUIRED_LINKS = ("left_foot", "right_foot", "camera_link")
 
 
+def other_side(side: str) -> str:
+    """The other leg's side: ``"right"`` for ``"left"`` and the reverse."""
+    return SIDES[1 - SIDES.index(side)]
+
+
 def resolve_urdf(path: str | None) -> Path:
     """The URDF to load: the shipped model for None, else ``path`` (relative to the cwd)."""
     if path is None:
