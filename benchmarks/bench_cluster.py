@@ -24,13 +24,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from ray_cluster import Cluster, env  # noqa: E402
 
 
-def timed(results: Path, seeds: int, engine: list[str]) -> float:
+def timed(results: Path, seeds: int, engine: list[str], environ: dict | None = None) -> float:
     """Seconds one `biped reproduce` of the thesis grid takes, end to end."""
     cmd = [sys.executable, "-m", "biped_cli", "reproduce", "--seeds", str(seeds), "--backend",
            "grid", "--study", "thesis", "--workbooks", "none", "--no-report", "-q",
            "--results", str(results), *engine]  # fmt: skip
     t0 = time.perf_counter()
-    subprocess.run(cmd, check=True, env=env(), stderr=subprocess.DEVNULL)
+    subprocess.run(cmd, check=True, env=environ or env(), stderr=subprocess.DEVNULL)
     return time.perf_counter() - t0
 
 
@@ -53,7 +53,7 @@ def main() -> None:
             cluster.wait_for_nodes(2)
             print(f"2-node Ray cluster up in {time.perf_counter() - t0:.1f} s (not counted)")
             engine = ["--engine", "ray", "--address", cluster.address]
-            ray = timed(hidden / "ray", args.seeds, engine)
+            ray = timed(hidden / "ray", args.seeds, engine, cluster.env())
         finally:
             cluster.stop()
             shutil.rmtree(scratch, ignore_errors=True)

@@ -1,6 +1,10 @@
 """A Ray cluster on this machine for the cluster test and benchmark: a head with no CPUs for
 tasks and worker nodes in their own mount namespace, where a folder of the driver's is an empty
 tmpfs (so a task writing there would write into the void). Every address is on 127.0.0.1.
+
+Ray 2.61 starts even a loopback head only with an authentication token: the cluster makes
+one (``ray get-auth-token --generate``, in its scratch folder) and its nodes and the driver
+read it through ``RAY_AUTH_TOKEN_PATH`` (``Cluster.env``).
 """
 
 from __future__ import annotations
@@ -33,6 +37,14 @@ def env(**extra: str) -> dict[str, str]:
     return {**base, **LOOPBACK, "PYTHONPATH": str(ROOT), **extra}
 
 
+def make_token(home: Path) -> Path:
+    """A new cluster token, made by Ray in ``home``/.ray/auth_token; its path."""
+    home.mkdir(parents=True, exist_ok=True)
+    subprocess.run([str(BIN / "ray"), "get-auth-token", "--generate"], check=True,
+                   capture_output=True, env={**env(), "HOME": str(home)}, timeout=60)
+    return home / ".ray" / "auth_token"
+
+
 class Cluster:
     """A head with no CPUs for tasks and worker nodes that cannot see ``hidden``'s contents."""
 
@@ -40,6 +52,7 @@ class Cluster:
         self.hidden, self.scratch, self.cpus = hidden, scratch, cpus
         self.address = f"127.0.0.1:{_free_port()}"
         self.procs: list[subprocess.Popen] = []
+        self.token = make_token(scratch / "home")
         self.head = self._start(
             [str(BIN / "ray"), "start", "--head", f"--port={self.address.split(':')[1]}",
              "--node-ip-address=127.0.0.1", "--num-cpus=0", "--include-dashboard=false",
@@ -48,10 +61,14 @@ class Cluster:
         )  # fmt: skip
         self.worker = self.start_worker()
 
+    def env(self, **extra: str) -> dict[str, str]:
+        """``env()`` with this cluster's token: for its nodes and for a driver that joins it."""
+        return env(RAY_AUTH_TOKEN_PATH=str(self.token), **extra)
+
     def _start(self, cmd: list[str], name: str, extra: dict | None = None) -> subprocess.Popen:
         with open(self.scratch / f"{name}-{len(self.procs)}.log", "w") as log:
             proc = subprocess.Popen(
-                cmd, stdout=log, stderr=subprocess.STDOUT, env=env(**(extra or {})),
+                cmd, stdout=log, stderr=subprocess.STDOUT, env=self.env(**(extra or {})),
                 cwd=self.scratch, start_new_session=True,  # one process group to kill
             )  # fmt: skip
         self.procs.append(proc)
@@ -73,7 +90,7 @@ class Cluster:
         while time.monotonic() < deadline:
             status = subprocess.run(
                 [str(BIN / "ray"), "status", f"--address={self.address}"],
-                capture_output=True, text=True, env=env(), timeout=30,
+                capture_output=True, text=True, env=self.env(), timeout=30,
             )  # fmt: skip
             active = status.stdout.split("Active:")[-1].split("Pending:")[0]
             if active.count("node_") == n:

@@ -126,12 +126,12 @@ def cluster(tmp_path):
         shutil.rmtree(scratch, ignore_errors=True)
 
 
-def _reproduce(results: Path, *engine: str) -> subprocess.Popen:
+def _reproduce(results: Path, *engine: str, environ: dict | None = None) -> subprocess.Popen:
     args = ["--seeds", "1", "--backend", "grid", "--study", "thesis", "--workbooks", "none"]
     cmd = [sys.executable, "-m", "biped_cli", "reproduce", *engine, *args]
     return subprocess.Popen(
         [*cmd, "--no-report", "--results", str(results)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env(),
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=environ or env(),
     )  # fmt: skip
 
 
@@ -149,7 +149,7 @@ def _folders(results: Path) -> list[Path]:
 def test_two_node_cluster_survives_a_lost_node_and_gives_the_loky_records(cluster, tmp_path):
     ray_engine = ("--engine", "ray", "--address", cluster.address)
     killed = cluster.hidden / "killed"
-    proc = _reproduce(killed, *ray_engine)
+    proc = _reproduce(killed, *ray_engine, environ=cluster.env())
     deadline = time.monotonic() + 60
     while not _folders(killed) and time.monotonic() < deadline:  # the first task is back
         time.sleep(0.02)
@@ -165,7 +165,7 @@ def test_two_node_cluster_survives_a_lost_node_and_gives_the_loky_records(cluste
 
     cluster.wait_for_nodes(2)
     loky = _reproduce(tmp_path / "loky", "--engine", "loky", "--jobs", "1")
-    code, out, err = _finish(_reproduce(killed, *ray_engine))
+    code, out, err = _finish(_reproduce(killed, *ray_engine, environ=cluster.env()))
     assert code == 0, err
     assert f"36 runs: {36 - done} ran, {done} already complete" in out
     assert _finish(loky)[0] == 0

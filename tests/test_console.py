@@ -72,12 +72,23 @@ def test_redirected_progress_is_plain_lines_at_most_every_15_s(monkeypatch):
     clock.now += 1.0
     lines(40)
     lines(0, 26, "report", "steps")
+    clock.now += 2.0
+    lines(1)
     text = log.file.getvalue().splitlines()
-    assert text[0] == "biped: runs 0/40 (0 %), 0:00:00 elapsed, -:--:-- left"
-    assert text[1] == "biped: runs 15/40 (37 %), 0:00:15 elapsed, 0:00:25 left"
+    assert text[0] == "biped: runs 1/40 (2 %), 0:00:01 elapsed, 0:00:39 left"
+    assert text[1] == "biped: runs 16/40 (40 %), 0:00:16 elapsed, 0:00:24 left"
     assert text[3] == "biped: runs 40/40 (100 %), 0:00:40 elapsed, 0:00:00 left"
-    assert text[4] == "biped: report 0/26 steps (0 %), 0:00:00 elapsed, -:--:-- left"
+    assert text[4] == "biped: report 1/26 steps (3 %), 0:00:02 elapsed, 0:00:50 left"
     assert len(text) == 5 and "\x1b" not in log.file.getvalue()
+
+
+def test_no_progress_line_before_any_work_or_when_all_was_done(monkeypatch):
+    log = Console(file=io.StringIO(), force_terminal=False, width=300)
+    monkeypatch.setattr(console, "err", log)
+    lines = ProgressLines("runs", "runs", clock=Clock())
+    lines(0, 40)  # then an error: its line must be the only one
+    ProgressLines("runs", "runs", clock=Clock())(36, 36)  # a rerun: all complete already
+    assert log.file.getvalue() == ""
 
 
 def test_progress_lines_only_when_asked_and_never_when_quiet(monkeypatch):

@@ -197,7 +197,10 @@ def test_cli_reproduce_runs_then_skips(cli, tmp_path):
         tmp_path,
     )
     code, out, err = cli(*args)
-    assert (code, err.strip()) == (0, "")  # the progress bar is transient
+    assert code == 0, err
+    # stderr is no terminal here: plain progress lines, no bar
+    assert err and all(line.startswith(("biped: runs ", "biped: report "))
+                       for line in err.splitlines()), err
     assert "18 runs: 18 ran, 0 already complete" in out
     assert len(_complete(tmp_path)) == 18
     code, out, _ = cli(*args)

@@ -95,8 +95,9 @@ def columns() -> tuple[ProgressColumn, ...]:
 
 
 class ProgressLines:
-    """Progress for a log (stderr not a terminal): a plain line at a stage's first update,
-    then at most one every ``every_s`` seconds, and when the stage completes."""
+    """Progress for a log (stderr not a terminal): a plain line once a stage has moved (so a
+    command refused before any work prints its one error line only, and a rerun with nothing
+    to do prints none), then at most one every ``every_s`` seconds, and when it completes."""
 
     def __init__(self, label: str, unit: str, every_s: float = 15.0, clock=time.monotonic):
         self.label, self.unit, self.every_s, self.clock = label, unit, every_s, clock
@@ -111,6 +112,8 @@ class ProgressLines:
             self.estimate.restart()
         self.total = of if of is not None else self.total
         self.estimate.seen(done)
+        if done <= (self.estimate.start_done or 0):
+            return  # nothing done in this stage yet
         now, finished = self.clock(), self.total is not None and done >= self.total
         if self.last_s is not None and now - self.last_s < self.every_s and not finished:
             return
