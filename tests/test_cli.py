@@ -211,6 +211,9 @@ def test_real_ctrl_c_during_a_physics_run_leaves_nothing(tmp_path):
         [sys.executable, "-m", "biped_cli", "learn", "--joint", "hip", "--strides", "200",
          "--backend", "pybullet", "--results", str(res), "-q"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        # a suite started in the background (sh -c '... &') ignores SIGINT, and so would the
+        # child: give it the terminal's default, as a user's shell does
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     time.sleep(4.0)  # imports done, the physics loop running
     proc.send_signal(signal.SIGINT)
