@@ -9,9 +9,10 @@ from rich.progress import (
     Task,
     TextColumn,
     TimeElapsedColumn,
-    TimeRemainingColumn,
 )
 from rich.text import Text
+
+from biped_cli.cli.eta import clock_text
 
 
 class RateColumn(ProgressColumn):
@@ -26,6 +27,15 @@ class RateColumn(ProgressColumn):
         return Text(shown, style="progress.data.speed")
 
 
+class TimeLeftColumn(ProgressColumn):
+    """The stage's time left, from its ``Estimate`` (kept in the task's fields)."""
+
+    def render(self, task: Task) -> Text:
+        estimate = task.fields.get("estimate")
+        left = None if estimate is None else estimate.left_s(int(task.completed), task.total)
+        return Text(clock_text(left), style="progress.remaining")
+
+
 def columns() -> tuple[ProgressColumn, ...]:
     """What a bar shows: label, bar, done/total, rate, time elapsed and time left."""
     return (
@@ -35,5 +45,5 @@ def columns() -> tuple[ProgressColumn, ...]:
         RateColumn(),
         TimeElapsedColumn(),
         TextColumn("left"),
-        TimeRemainingColumn(),
+        TimeLeftColumn(),
     )

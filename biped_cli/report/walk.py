@@ -1,7 +1,7 @@
 """Chapter 8 of the report: the walks to the ball, from saved ``biped walk`` run folders.
 
 The thesis claims (8.1 step 8, 10.1) that the biped walks to the ball using the learned
-trajectories, stops at it, and re-localizes the ball at regular intervals. Each claim gets a
+trajectories, stops at it, and observes the ball at regular intervals (10.1). Each claim gets a
 verdict from the measured walks, and the ablation sets the strides built from the tables
 beside the continuous thesis gait they quantise.
 """
@@ -19,7 +19,7 @@ from biped_cli.learning.records import DamagedRunError
 from biped_cli.outputs.plots import save_figure
 from biped_cli.report import walk_record
 from biped_cli.report.doc import Block, Figure, Heading, Para, Table
-from biped_cli.report.fmt import fmt
+from biped_cli.report.fmt import fixed, sci
 
 WALK_FIG = "fig_ch8_walk_gaps.png"
 
@@ -69,9 +69,9 @@ def _free_table(walks: list[dict], band) -> Table:
     pushed = [r for r in walks if r.get("push")]
     row = (str(len(walks)), str(len(ok)), str(sum(r.get("falls", 0) for r in walks)),
            f"{int(np.sum((gaps >= band[0]) & (gaps <= band[1])))}/{len(walked)}",
-           f"{fmt(gaps.mean())} ± {fmt(gaps.std())}" if gaps.size else "–",
-           fmt(float(np.median(heading))) if heading else "–",
-           fmt(float(np.mean([r["speed_mps"] for r in walked]))) if walked else "–",
+           f"{fixed(gaps.mean(), 3)} ± {fixed(gaps.std(), 3)}" if gaps.size else "–",
+           fixed(float(np.median(heading)), 1) if heading else "–",
+           fixed(float(np.mean([r["speed_mps"] for r in walked])), 3) if walked else "–",
            f"{sum(r['outcome'] == 'reached' for r in pushed)}/{len(pushed)}")
     return Table(("walks", "reached", "falls", "gap in band", "gap (m)",
                   "median |heading error| (deg)", "mean speed (m/s)", "pushed: reached"),
@@ -89,9 +89,11 @@ def _row(kind: str, runs: list[dict], band) -> tuple[str, ...]:
     return (
         kind, str(len(runs)), str(sum(r["outcome"] == "reached" for r in runs)),
         str(sum(r.get("falls", 0) for r in runs)), f"{in_band}/{len(walked)}",
-        f"{fmt(gaps.mean()) if gaps.size else '–'} ± {fmt(gaps.std()) if gaps.size else '–'}",
-        fmt(mean("distance_walked_m")), fmt(mean("speed_mps")),
-        fmt(mean("tracking_rms_deg")), fmt(mean("reference_jerk_deg_s3")),
+        # one precision per quantity: mm for lengths, speeds; 0.01 deg; 3 digits for the jerk
+        f"{fixed(gaps.mean() if gaps.size else None, 3)} ± "
+        f"{fixed(gaps.std() if gaps.size else None, 3)}",
+        fixed(mean("distance_walked_m"), 3), fixed(mean("speed_mps"), 3),
+        fixed(mean("tracking_rms_deg"), 2), sci(mean("reference_jerk_deg_s3")),
     )
 
 
@@ -125,13 +127,15 @@ def _verdicts(tables: list[dict], band) -> Table:
 
     return Table(
         ("thesis claim", "measured", "verdict"),
-        (("walks to the ball using the learned trajectories (8.1 step 8, 10.1)",
+        (("“walks according to the trained trajectory from the previous step, and then walks "
+          "near to the identified object” (10.1)",
           f"{len(ok)} of {len(walked)} walks on the tables' strides reached it, no fall",
           verdict(len(ok), len(walked))),
-         ("stops at the ball (8.1 step 8)",
+         ("“as soon as bipedal reaches the ball it stops” (10.1)",
           f"{len(stops)} of {len(walked)} stopped {band[0]}-{band[1]} m short, ball untouched",
           verdict(len(stops), len(walked))),
-         ("re-localizes the ball at regular intervals (8.3)",
+         ("“observed at regular interval of time to avoid a collision” (10.1): the ball "
+          "re-localized at every touchdown",
           f"{len(looks)} looks in {strides} strides (one per touchdown), {found} found",
           verdict(found, len(looks)) if looks else "not measured")),
         "Verdicts from the walks on the tables' strides (sagittal guide).",

@@ -13,13 +13,19 @@ from pathlib import Path
 from biped_cli.assets import urdf_path
 from biped_cli.errors import ModelError
 
-LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee_pitch", "ankle_pitch")
+PITCH_JOINTS = ("hip_pitch", "knee_pitch", "ankle_pitch")  # a leg's sagittal joints, hip down
+LEG_JOINTS = ("hip_yaw", "hip_roll", *PITCH_JOINTS)
 # the shipped robots: the thesis's 10-DOF legs, and the 12-DOF variant beyond the thesis
 # (ankle roll, hip roll both ways, a wide stance; urdf/README.md)
 ROBOTS = {"thesis10": "biped.urdf", "biped12": "biped12.urdf"}
 SIDES = ("left", "right")
 JOINT_NAMES = tuple(f"{side}_{j}" for side in SIDES for j in LEG_JOINTS)
 REQUIRED_LINKS = ("left_foot", "right_foot", "camera_link")
+
+
+def other_side(side: str) -> str:
+    """The other leg's side: ``"right"`` for ``"left"`` and the reverse."""
+    return SIDES[1 - SIDES.index(side)]
 
 
 def resolve_urdf(path: str | None, robot: str = "thesis10") -> Path:
