@@ -29,6 +29,8 @@ from biped_cli.config import resolve
 from biped_cli.experiments.detection import load_reference
 from biped_cli.locomotion.freemission import free_walk
 
+RANGING = os.environ.get("BIPED_BENCH_RANGING", "camera")  # or depth: the idealised sensor
+
 
 def grid(kind: str) -> list[tuple[float, float]]:
     """20 balls in view 0.7-4 m at bearings -45..45 deg, and 5 out of view at the start."""
@@ -46,7 +48,7 @@ def grid(kind: str) -> list[tuple[float, float]]:
 def one(xy, seed: int, push: float | None, free: dict | None = None) -> dict:
     """One whole free walk (``free``: settings of the free: section); its figures."""
     config = resolve(None, {"run": {"seed": seed}, "walk": {"robot": "biped12"},
-                            "free": free or {}})
+                            "free": free or {}, "vision": {"ranging": RANGING}})
     config = dataclasses.replace(config, walk=dataclasses.replace(config.walk, gif_fps=0.0))
     t0 = time.perf_counter()
     r = free_walk(config, xy, load_reference(config.vision), push)
@@ -68,7 +70,8 @@ def run_all(jobs, n_jobs: int) -> list[dict]:
 
 def positions(args) -> None:
     out = run_all([(xy, args.seed, None) for xy in grid(args.grid)], args.jobs)
-    print(f"grid {args.grid}, seed {args.seed}, load {os.getloadavg()[0]:.1f}")
+    print(f"grid {args.grid}, seed {args.seed}, ranging {RANGING}, load "
+          f"{os.getloadavg()[0]:.1f}")
     print("| ball x, y (m) | distance | bearing | outcome | gap (m) | heading err (deg) | "
           "ball moved (m) | steps | turned (deg) | sim s | wall s |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")

@@ -43,7 +43,7 @@ def walk(
         f"{from_config('walk.guide')}.", "GUIDE")] = None,
     push: Annotated[float | None, opt(
         "biped12: push the torso with this horizontal impulse (N s) once, at a time and "
-        "direction drawn from the seed.", "N_S", min=0.0, max=50.0)] = None,
+        "direction drawn from the seed (default: no push).", "N_S", min=0.0, max=50.0)] = None,
     trajectory: Annotated[str | None, opt(
         "tables (strides from the learned tables) or gait (the continuous thesis gait, the "
         f"ablation) {from_config('walk.trajectory')}.", "KIND")] = None,
