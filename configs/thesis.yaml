@@ -191,7 +191,7 @@ free:
   preview_s: 1.6  # preview horizon of the ZMP preview controller (s) [Kajita et al. 2003 (1.6 s)]
   com_p: 2.0  # CoM servo: commanded CoM moves this many m per m of CoM error [our choice (measured, benchmarks/free_walk.py)]
   com_d: 0.3  # CoM servo: and this many m per m/s of CoM velocity error (s) [our choice (measured, benchmarks/free_walk.py)]
-  ankle_level_gain: 1.0  # stance ankles turn the estimated foot tilt back toward flat by this fraction [our choice (measured, benchmarks/free_walk.py)]
+  ankle_level_gain: 0.0  # stance ankles turn the estimated foot tilt back toward flat by this fraction (off: measured worse, 5/10 against 8/10 pushed walks reached) [our choice (measured, benchmarks/free_walk.py)]
   step_adjust_gain: 1.0  # capture-point step adjustment: the landing moves by this fraction of the DCM error grown to touchdown [our choice (measured, benchmarks/free_walk.py)]
   adjust_deadband_m: 0.02  # capture-point errors up to this size (m) move no landing [our choice (measured, benchmarks/free_walk.py)]
   max_adjust_m: 0.08  # largest step adjustment (m) [our choice (measured, benchmarks/free_walk.py)]

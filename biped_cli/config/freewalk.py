@@ -48,8 +48,9 @@ class FreeWalkConfig:
                       lo=0.0, hi=10.0)
     com_d: float = _f(0.3, "CoM servo: and this many m per m/s of CoM velocity error (s)",
                       lo=0.0, hi=2.0)
-    ankle_level_gain: float = _f(1.0, "stance ankles turn the estimated foot tilt back "
-                                 "toward flat by this fraction", lo=0.0, hi=3.0)
+    ankle_level_gain: float = _f(0.0, "stance ankles turn the estimated foot tilt back "
+                                 "toward flat by this fraction (off: measured worse, 5/10 "
+                                 "against 8/10 pushed walks reached)", lo=0.0, hi=3.0)
     step_adjust_gain: float = _f(1.0, "capture-point step adjustment: the landing moves by "
                                  "this fraction of the DCM error grown to touchdown", lo=0.0,
                                  hi=3.0)
