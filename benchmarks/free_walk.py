@@ -45,10 +45,12 @@ def grid(kind: str) -> list[tuple[float, float]]:
     return [(round(x, 3), round(y, 3)) for x, y in pts]
 
 
-def one(xy, seed: int, push: float | None, free: dict | None = None) -> dict:
+def one(xy, seed: int, push: float | None, free: dict | None = None,
+        physics: dict | None = None) -> dict:
     """One whole free walk (``free``: settings of the free: section); its figures."""
     config = resolve(None, {"run": {"seed": seed}, "walk": {"robot": "biped12"},
-                            "free": free or {}, "vision": {"ranging": RANGING}})
+                            "free": free or {}, "vision": {"ranging": RANGING},
+                            "physics": physics or {}})
     config = dataclasses.replace(config, walk=dataclasses.replace(config.walk, gif_fps=0.0))
     t0 = time.perf_counter()
     r = free_walk(config, xy, load_reference(config.vision), push)

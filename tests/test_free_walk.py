@@ -19,11 +19,11 @@ def _walk(cli, results, *extra):
 
 @pytest.fixture(scope="module")
 def walked(tmp_path_factory):
-    """One free walk to a ball 1.1 m ahead, 0.25 m to the left, through the CLI."""
+    """One free walk to a ball 1.2 m ahead, 0.3 m to the left, through the CLI."""
     from biped_cli.cli.main import main
 
     results = tmp_path_factory.mktemp("free")
-    code = main(["walk", "--robot", "biped12", "--ball", "1.1", "0.25", "--results",
+    code = main(["walk", "--robot", "biped12", "--ball", "1.2", "0.3", "--results",
                  str(results), "-q"])
     (folder,) = results.glob("walk-biped12-none-*")
     return code, folder, json.loads((folder / "run.json").read_text())
@@ -68,7 +68,7 @@ def test_same_seed_same_walk(walked):
     config = dataclasses.replace(config, walk=dataclasses.replace(config.walk, gif_fps=0.0))
     from biped_cli.experiments.detection import load_reference
 
-    again = free_walk(config, (1.1, 0.25), load_reference(config.vision))
+    again = free_walk(config, (1.2, 0.3), load_reference(config.vision))
     assert again.stop_gap_m == pytest.approx(info["stop_gap_m"], abs=1e-12)
     assert len(again.strides) == info["strides"]
 
