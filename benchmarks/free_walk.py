@@ -147,10 +147,10 @@ def speed(args) -> None:
 
 
 ABLATIONS = {
-    "all terms on": {},
+    "the default (ankle levelling off)": {},
     "no CoM servo (com_p = com_d = 0)": {"com_p": 0.0, "com_d": 0.0},
     "no CoM velocity term (com_d = 0)": {"com_d": 0.0},
-    "no ankle levelling": {"ankle_level_gain": 0.0},
+    "with ankle levelling (gain 1)": {"ankle_level_gain": 1.0},
     "no step adjustment": {"step_adjust_gain": 0.0},
     "no re-planning blend": {"replan_blend": 0.0},
     "ideal sensors (no noise, no bias)": {"imu_noise_deg": 0.0, "imu_bias_deg": 0.0,
