@@ -60,18 +60,31 @@ def _rot_y(angle: float) -> np.ndarray:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
-class Eyes:
-    """The torso camera of one walk: renders, detects and localizes on request."""
+class LiveCamera:
+    """The live torso camera's two look sizes (``walk.look_size_px`` for a near ball, the full
+    frame beyond ``walk.look_full_size_beyond_m``), its renderer and the ball's reference
+    prepared for each size; the thesis walk's eyes and the free walk's share it."""
 
-    def __init__(self, config: Config, world: WalkWorld, reference_bgr: np.ndarray) -> None:
+    def _open_camera(self, config: Config, reference_bgr: np.ndarray) -> None:
         w, h = config.walk.look_size_px
         self.near_cfg = dataclasses.replace(config.vision, image_width=w, image_height=h)
         self.far_cfg = config.vision  # full resolution for a far ball
         self.far_beyond_m = config.walk.look_full_size_beyond_m
-        self.world = world
         self.renderer = SceneRenderer(self.far_cfg).__enter__()
         self.reference = {id(c): features.prepare_reference(reference_bgr, c)
                           for c in (self.near_cfg, self.far_cfg)}
+
+    def close(self) -> None:
+        """Release the renderer's client."""
+        self.renderer.__exit__(None, None, None)
+
+
+class Eyes(LiveCamera):
+    """The torso camera of one walk: renders, detects and localizes on request."""
+
+    def __init__(self, config: Config, world: WalkWorld, reference_bgr: np.ndarray) -> None:
+        self.world = world
+        self._open_camera(config, reference_bgr)
         eye, fwd, up = world.camera_pose()
         pitch = world.torso_pitch()[0]
         # the camera relative to the hip (from the standing pose, in the torso's frame)
@@ -81,10 +94,6 @@ class Eyes:
         # the odometry frame starts at the standing ankles (world x of their midpoint)
         self._odo_origin_x = 0.5 * (world.ankle_x("left") + world.ankle_x("right"))
         self.looks: list[Look] = []
-
-    def close(self) -> None:
-        """Release the renderer's client."""
-        self.renderer.__exit__(None, None, None)
 
     def _hip_true(self) -> np.ndarray:
         pos = self.world.link_position("left_hip_yaw_link")

@@ -12,14 +12,14 @@ idealised range sensor, labelled so in every output.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
 from biped_cli.config import Config
+from biped_cli.locomotion.eyes import LiveCamera
 from biped_cli.sim.freeworld import FreeWorld
-from biped_cli.sim.scene import CameraPose, SceneRenderer, camera_matrices
+from biped_cli.sim.scene import CameraPose, camera_matrices
 from biped_cli.vision import features, localization, ranging
 
 RANGINGS = {"camera": "camera model (apparent size and ground ray at the estimated pose)",
@@ -63,28 +63,18 @@ def _whole(centre_px, radius_px: float, cfg) -> bool:
             and radius_px <= v <= cfg.image_height - radius_px)
 
 
-class FreeEyes:
+class FreeEyes(LiveCamera):
     """Renders, detects and localizes on request, for one free walk."""
 
     def __init__(self, config: Config, world: FreeWorld, reference_bgr: np.ndarray) -> None:
-        w, h = config.walk.look_size_px
-        self.near_cfg = dataclasses.replace(config.vision, image_width=w, image_height=h)
-        self.far_cfg = config.vision  # full resolution for a far ball
-        self.far_beyond_m = config.walk.look_full_size_beyond_m
         self.world = world
-        self.renderer = SceneRenderer(self.far_cfg).__enter__()
-        self.reference = {id(c): features.prepare_reference(reference_bgr, c)
-                          for c in (self.near_cfg, self.far_cfg)}
+        self._open_camera(config, reference_bgr)
         eye, fwd, up = world.camera_pose()
         pos, rot, _, _ = world.base_state()
         # the camera in the torso frame (fixed on the torso)
         self.eye_t = rot.T @ (np.asarray(eye) - pos)
         self.fwd_t, self.up_t = rot.T @ np.asarray(fwd), rot.T @ np.asarray(up)
         self.looks: list[FreeLook] = []
-
-    def close(self) -> None:
-        """Release the renderer's client."""
-        self.renderer.__exit__(None, None, None)
 
     def estimated_camera(self, torso_pos: np.ndarray, torso_rot: np.ndarray) -> CameraPose:
         """The camera where the robot believes its torso is."""
