@@ -107,6 +107,8 @@ def pushes(args) -> None:
 
 
 def push_limit(args) -> None:
+    print("each cell: of 10 walks to (3, 0) pushed in that direction at a time from the seed, "
+          "how many stayed up (no fall) / reached the ball")
     print("| impulse (N s) | forward | back | left | right |")
     print("|---|---|---|---|---|")
     for imp in args.impulses:
@@ -114,7 +116,7 @@ def push_limit(args) -> None:
         for deg in (0.0, 180.0, 90.0, -90.0):
             jobs = [((3.0, 0.0), 300 + k, imp, deg) for k in range(10)]
             res = Parallel(n_jobs=args.jobs)(delayed(_directed)(*j) for j in jobs)
-            row.append(f"{sum(r == 'reached' for r in res)}/10")
+            row.append(f"{sum(r != 'fell' for r in res)} / {sum(r == 'reached' for r in res)}")
         print(f"| {imp} | " + " | ".join(row) + " |")
 
 
