@@ -5,6 +5,7 @@
     python benchmarks/free_walk.py push-limit [--impulses 5 7.5 10 12.5 15]
     python benchmarks/free_walk.py speed
     python benchmarks/free_walk.py ablation [--impulse 5] [--walks 10]
+    python benchmarks/free_walk.py seeds [--walks 20]
 
 Every walk is the whole mission with vision (``locomotion.freemission.free_walk``: the
 first look, the search turn when the ball is not in view, a look at every touchdown), the
@@ -120,6 +121,15 @@ def push_limit(args) -> None:
         print(f"| {imp} | " + " | ".join(row) + " |")
 
 
+def seeds(args) -> None:
+    out = run_all([((3.0, 0.0), 200 + k, None) for k in range(args.walks)], args.jobs)
+    odd = [(r["seed"], r["outcome"], round(r["gap"], 3)) for r in out if r["outcome"] != "reached"]
+    print(f"{args.walks} seeds, no push, a ball at (3, 0): reached "
+          f"{sum(r['outcome'] == 'reached' for r in out)}, fell "
+          f"{sum(r['outcome'] == 'fell' for r in out)}; the others {odd}; load "
+          f"{os.getloadavg()[0]:.1f}")
+
+
 def _directed(xy, seed, impulse, deg) -> str:
     """A walk pushed in a given direction at a time drawn from the seed."""
     import biped_cli.locomotion.freemission as fm
@@ -177,7 +187,8 @@ def ablation(args) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("what", choices=("positions", "pushes", "push-limit", "speed", "ablation"))
+    ap.add_argument("what", choices=("positions", "pushes", "push-limit", "speed", "ablation",
+                                     "seeds"))
     ap.add_argument("--grid", choices=("tune", "report"), default="report")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--impulse", type=float, default=5.0)
@@ -186,7 +197,7 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=2)
     args = ap.parse_args()
     {"positions": positions, "pushes": pushes, "push-limit": push_limit, "speed": speed,
-     "ablation": ablation}[args.what](args)
+     "ablation": ablation, "seeds": seeds}[args.what](args)
 
 
 if __name__ == "__main__":
