@@ -114,3 +114,23 @@ def test_the_report_shows_the_free_walk(walked, tmp_path):
     assert damaged == []
     (table,) = [b for b in blocks if isinstance(b, Table)]
     assert table.rows[0][:3] == ("1", "1", "0") and "beyond the thesis" in table.caption
+
+
+def test_the_thesis_walks_ticks_read_as_plain_csv(tmp_path):
+    """ticks.csv of the guided walk: a header row, stage names, no comment line (issue 20.7)."""
+    import numpy as np
+    import pandas as pd
+
+    from biped_cli.locomotion.records import STAGES, TICK_FIELDS, WalkResult
+    from biped_cli.outputs.walk import write_ticks
+
+    n = 8
+    ticks = {name: np.arange(n, dtype=float) for name in TICK_FIELDS}
+    ticks["stage"] = np.array([STAGES[s] for s in ("stand", "walk", "walk", "stop",
+                                                    "still", "still", "kick", "kick")], float)
+    result = WalkResult("reached", None, [], ticks, 0.1, 1.0, 0.0, False, 0.0, 1.0, 1.0)
+    write_ticks(tmp_path / "ticks.csv", result, {"guide": "sagittal"}, 2)
+    df = pd.read_csv(tmp_path / "ticks.csv")
+    assert list(df.columns) == list(TICK_FIELDS)
+    assert list(df["stage"]) == ["stand", "walk", "still", "kick"]
+    assert df["t_s"].tolist() == [0.0, 2.0, 4.0, 6.0]

@@ -7,8 +7,6 @@ import json
 import pandas as pd
 from openpyxl import load_workbook
 
-from biped_cli.locomotion.records import STAGES
-
 FILES = ("Walk.xlsx", "ticks.csv", "walk_progress.png", "walk_joints.png",
          "walk_footprints.png", "walk.gif", "config.yaml", "command.txt", "run.json")
 
@@ -40,5 +38,5 @@ def test_kick_after_a_reached_stop_rolls_the_ball(cli, tmp_path):
     assert kick["touched"] and not kick["fell"] and info["kick_fell"] is False
     assert info["kick_roll_m"] == kick["roll_m"] > 0.5 and info["falls"] == 0
     assert f"rolled {kick['roll_m']:.2f} m" in out and "stayed up" in out
-    ticks = pd.read_csv(folder / "ticks.csv", comment="#")
-    assert (ticks["stage"] == STAGES["kick"]).any()
+    ticks = pd.read_csv(folder / "ticks.csv")
+    assert (ticks["stage"] == "kick").any()  # ticks.csv names the stage

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from biped_cli.atomic import write_text
-from biped_cli.locomotion.records import TICK_FIELDS, WalkResult
+from biped_cli.locomotion.records import STAGES, TICK_FIELDS, WalkResult
 from biped_cli.outputs.sheets import add_sheet, workbook
 from biped_cli.outputs.walk_film import WALK_GIF, write_film
 
@@ -60,10 +60,15 @@ def write_workbook(path: Path, result: WalkResult, label: dict, ball_xy=None,
 
 
 def write_ticks(path: Path, result: WalkResult, label: dict, every: int) -> None:
-    """ticks.csv: every ``every``-th physics step, one column per recorded quantity."""
+    """ticks.csv: every ``every``-th physics step, one column per recorded quantity; the
+    stage by name, and no comment line (the labels are in run.json), so ``pandas.read_csv``
+    reads it as it is."""
+    names = {code: name for name, code in STAGES.items()}
     cols = [result.ticks[name][::every] for name in TICK_FIELDS]
-    lines = ["# " + " ".join(f"{k}={v}" for k, v in label.items()), ",".join(TICK_FIELDS)]
-    lines += [",".join(f"{v:.6g}" for v in row) for row in zip(*cols)]
+    stage = TICK_FIELDS.index("stage")
+    lines = [",".join(TICK_FIELDS)]
+    lines += [",".join(names.get(int(v), str(v)) if i == stage else f"{v:.6g}"
+                       for i, v in enumerate(row)) for row in zip(*cols)]
     write_text(path, "\n".join(lines) + "\n")
 
 
