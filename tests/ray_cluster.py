@@ -45,6 +45,26 @@ def make_token(home: Path) -> Path:
     return home / ".ray" / "auth_token"
 
 
+def wait_for_nodes(status, n: int, timeout_s: float, logs: Path) -> None:
+    """Until ``status()`` (``ray status``'s output) lists ``n`` active nodes."""
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if status().split("Active:")[-1].split("Pending:")[0].count("node_") == n:
+            return
+        time.sleep(0.5)
+    raise AssertionError(f"the cluster never had {n} nodes; logs in {logs}")
+
+
+def kill_groups(procs: list[subprocess.Popen]) -> None:
+    """Kill each started process's group (never by name) and reap it."""
+    for proc in procs:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        proc.wait(timeout=10)
+
+
 class Cluster:
     """A head with no CPUs for tasks and worker nodes that cannot see ``hidden``'s contents."""
 
@@ -86,17 +106,10 @@ class Cluster:
 
     def wait_for_nodes(self, n: int, timeout_s: float = 60) -> None:
         """Until the cluster has ``n`` live nodes."""
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            status = subprocess.run(
-                [str(BIN / "ray"), "status", f"--address={self.address}"],
-                capture_output=True, text=True, env=self.env(), timeout=30,
-            )  # fmt: skip
-            active = status.stdout.split("Active:")[-1].split("Pending:")[0]
-            if active.count("node_") == n:
-                return
-            time.sleep(0.5)
-        raise AssertionError(f"the cluster never had {n} nodes; logs in {self.scratch}")
+        wait_for_nodes(lambda: subprocess.run(
+            [str(BIN / "ray"), "status", f"--address={self.address}"],
+            capture_output=True, text=True, env=self.env(), timeout=30,
+        ).stdout, n, timeout_s, self.scratch)
 
     def kill_worker(self) -> None:
         """The worker node and everything it started, at once (a machine lost)."""
@@ -105,9 +118,4 @@ class Cluster:
 
     def stop(self) -> None:
         """Every process this cluster started (by process group, never by name)."""
-        for proc in self.procs:
-            try:
-                os.killpg(proc.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-            proc.wait(timeout=10)
+        kill_groups(self.procs)

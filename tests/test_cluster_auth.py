@@ -14,15 +14,14 @@ from __future__ import annotations
 
 import os
 import shutil
-import signal
 import socket
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import pytest
+from ray_cluster import kill_groups, wait_for_nodes
 
 ROOT = Path(__file__).resolve().parent.parent
 BIN = Path(sys.executable).parent
@@ -92,22 +91,13 @@ class Machines:
                 env=_env(self.home[machine]), start_new_session=True))
 
     def wait_for_nodes(self, n: int, timeout_s: float = 90) -> None:
-        deadline = time.monotonic() + timeout_s
-        while time.monotonic() < deadline:
-            status = self.ray("head", "status", f"--address={self.address}", timeout=30)
-            if status.stdout.split("Active:")[-1].split("Pending:")[0].count("node_") == n:
-                return
-            time.sleep(0.5)
-        raise AssertionError(f"the cluster never had {n} nodes; logs in {self.scratch}")
+        """Until the cluster has ``n`` live nodes."""
+        wait_for_nodes(lambda: self.ray("head", "status", f"--address={self.address}",
+                                        timeout=30).stdout, n, timeout_s, self.scratch)
 
     def stop(self) -> None:
         """Every node this test started, by its process group (never by name)."""
-        for proc in self.procs:
-            try:
-                os.killpg(proc.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-            proc.wait(timeout=10)
+        kill_groups(self.procs)
 
 
 def _reproduce(machines: Machines, results: Path, **env: str) -> subprocess.CompletedProcess:
