@@ -3,7 +3,10 @@
 Both references of a walk are one of these per joint and leg: the thesis gait (cubic Hermite,
 digest §2) and the strides built from the learned tables (shape-preserving monotone cubic,
 ``locomotion.trajectory``). They are evaluated every physics step, so the coefficients are
-kept as Python floats and evaluated without numpy.
+kept as Python floats and evaluated without numpy. Both are built here in numpy (no
+scipy: importing ``scipy.interpolate`` cost the walk 0.65 s); the coefficients are those of
+scipy's ``CubicHermiteSpline`` and ``PchipInterpolator``, operation for operation
+(tests/test_curves.py compares them).
 """
 
 from __future__ import annotations
@@ -12,7 +15,6 @@ import bisect
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 
 from biped_cli.locomotion.gait import GaitPattern, slopes_deg_per_s
 
@@ -41,16 +43,59 @@ class PeriodicCubic:
         return (3.0 * c3 * d + 2.0 * c2) * d + c1
 
 
-def _from_ppoly(pp, period_s: float, lo: float = 0.0) -> PeriodicCubic:
-    """Keep the pieces of a scipy PPoly that cover [lo, lo + period)."""
-    x = np.asarray(pp.x, dtype=float)
+def hermite_pieces(x, y, dydx) -> np.ndarray:
+    """(4, n-1) coefficients (c3, c2, c1, c0 per piece, local time from each knot) of the
+    cubic Hermite through values ``y`` with slopes ``dydx`` at the increasing knots ``x``."""
+    x, y, d = (np.asarray(a, dtype=float) for a in (x, y, dydx))
+    dx = np.diff(x)
+    slope = np.diff(y) / dx
+    t = (d[:-1] + d[1:] - 2 * slope) / dx
+    return np.stack((t / dx, (slope - d[:-1]) / dx - t, d[:-1], y[:-1]))
+
+
+def _pchip_edge(h0, h1, m0, m1) -> float:
+    """PCHIP's end slope: a one-sided three-point estimate, kept shape-preserving."""
+    d = ((2 * h0 + h1) * m0 - h0 * m1) / (h0 + h1)
+    if np.sign(d) != np.sign(m0):
+        return 0.0
+    if np.sign(m0) != np.sign(m1) and abs(d) > 3.0 * abs(m0):
+        return 3.0 * m0
+    return d
+
+
+def pchip_slopes(x, y) -> np.ndarray:
+    """Fritsch-Carlson slopes at the knots: zero at a local extremum or flat secant, else
+    the weighted harmonic mean of the neighbouring secants; three-point estimates at the
+    ends."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    hk = x[1:] - x[:-1]
+    mk = (y[1:] - y[:-1]) / hk
+    if y.size == 2:
+        return np.array([mk[0], mk[0]])
+    smk = np.sign(mk)
+    flat = (smk[1:] != smk[:-1]) | (mk[1:] == 0) | (mk[:-1] == 0)
+    w1 = 2 * hk[1:] + hk[:-1]
+    w2 = hk[1:] + 2 * hk[:-1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        whmean = (w1 / mk[:-1] + w2 / mk[1:]) / (w1 + w2)
+    dk = np.zeros_like(y)
+    inner = dk[1:-1]
+    inner[~flat] = 1.0 / whmean[~flat]
+    dk[0] = _pchip_edge(hk[0], hk[1], mk[0], mk[1])
+    dk[-1] = _pchip_edge(hk[-1], hk[-2], mk[-1], mk[-2])
+    return dk
+
+
+def _periodic(x, c: np.ndarray, period_s: float, lo: float = 0.0) -> PeriodicCubic:
+    """Keep the pieces (knots ``x``, coefficients ``c``) that cover [lo, lo + period)."""
+    x = np.asarray(x, dtype=float)
     keep = [i for i in range(x.size - 1) if x[i] >= lo - 1e-12 and x[i] < lo + period_s - 1e-12]
     first = keep[0]
     if x[first] > lo + 1e-12:  # the piece straddling lo starts earlier: include it
         first -= 1
         keep.insert(0, first)
     breaks = tuple(float(x[i]) - lo for i in keep)
-    coefs = tuple(tuple(float(c) for c in pp.c[:, i]) for i in keep)
+    coefs = tuple(tuple(float(v) for v in c[:, i]) for i in keep)
     return PeriodicCubic(period_s, breaks, coefs)
 
 
@@ -58,8 +103,8 @@ def hermite_curve(pattern: GaitPattern, joint: str) -> PeriodicCubic:
     """One joint of the thesis gait: cubic Hermite through its waypoints (digest §2)."""
     times = np.asarray(pattern.times_s, dtype=float)
     values = np.asarray(pattern.waypoints_deg[joint], dtype=float)
-    pp = CubicHermiteSpline(times, values, slopes_deg_per_s(pattern, joint))
-    return _from_ppoly(pp, pattern.period_s)
+    c = hermite_pieces(times, values, slopes_deg_per_s(pattern, joint))
+    return _periodic(times, c, pattern.period_s)
 
 
 def monotone_curve(knots_s, knots_deg, period_s: float) -> PeriodicCubic:
@@ -73,7 +118,7 @@ def monotone_curve(knots_s, knots_deg, period_s: float) -> PeriodicCubic:
     v = np.asarray(knots_deg, dtype=float)
     tt = np.concatenate([t[:-1] - period_s, t[:-1], t + period_s])
     vv = np.concatenate([v[:-1], v[:-1], v])
-    return _from_ppoly(PchipInterpolator(tt, vv), period_s)
+    return _periodic(tt, hermite_pieces(tt, vv, pchip_slopes(tt, vv)), period_s)
 
 
 @dataclass(frozen=True)
