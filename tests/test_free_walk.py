@@ -121,6 +121,7 @@ def test_the_thesis_walks_ticks_read_as_plain_csv(tmp_path):
     import numpy as np
     import pandas as pd
 
+    from biped_cli.locomotion.protocol import Outcome
     from biped_cli.locomotion.records import STAGES, TICK_FIELDS, WalkResult
     from biped_cli.outputs.walk import write_ticks
 
@@ -128,7 +129,7 @@ def test_the_thesis_walks_ticks_read_as_plain_csv(tmp_path):
     ticks = {name: np.arange(n, dtype=float) for name in TICK_FIELDS}
     ticks["stage"] = np.array([STAGES[s] for s in ("stand", "walk", "walk", "stop",
                                                     "still", "still", "kick", "kick")], float)
-    result = WalkResult("reached", None, [], ticks, 0.1, 1.0, 0.0, False, 0.0, 1.0, 1.0)
+    result = WalkResult(Outcome.REACHED, None, [], ticks, 0.1, 1.0, 0.0, False, 0.0, 1.0, 1.0)
     write_ticks(tmp_path / "ticks.csv", result, {"guide": "sagittal"}, 2)
     df = pd.read_csv(tmp_path / "ticks.csv")
     assert list(df.columns) == list(TICK_FIELDS)

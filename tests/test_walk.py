@@ -146,16 +146,17 @@ def test_a_ball_missed_twice_in_view_is_lost_and_the_robot_stops(config):
         torso_pitch=lambda: (0.0, 0.0), render_side=lambda w, h: np.zeros((h, w, 3), np.uint8),
         geometry=SimpleNamespace(thigh_m=0.38, shank_m=0.38, foot_height_m=0.1))
     ctl = SimpleNamespace(stage="walk", target=1.5, odo=SimpleNamespace(
-        ankle={"left": 0.3, "right": 0.1}, toe_x=0.45),
-        strides=[StrideRecord(0, "left", 0.0)])
-    watch = Watch(config, world, ctl, None)
+        ankle={"left": 0.3, "right": 0.1}, toe_x=0.45))
+    ctl.aim = lambda x: setattr(ctl, "target", x)
+    task = SimpleNamespace(world=world, ctl=ctl, strides=[StrideRecord(0, "left", 0.0)])
+    watch = Watch(config, task, None)
     watch.eyes = _BlindEyes()
     for k in (1, 2):
-        ctl.strides.append(StrideRecord(k, "right", float(k)))
+        task.strides.append(StrideRecord(k, "right", float(k)))
         watch.after_tick()
         assert watch.lost is (k == 2)
     assert ctl.target == 0.45  # aims where it stands: the next step is the last
-    assert [s.ball_found for s in ctl.strides[:-1]] == [False, False]
+    assert [s.ball_found for s in task.strides[:-1]] == [False, False]
 
 
 GRID = [(0.8, -0.1), (1.35, 0.1), (1.9, 0.0), (2.45, -0.05), (3.0, 0.05)]

@@ -6,6 +6,7 @@ import math
 import numpy as np
 from openpyxl import load_workbook
 
+from biped_cli.locomotion.protocol import Outcome
 from biped_cli.locomotion.records import StrideRecord, WalkResult
 from biped_cli.outputs.walk import RUN_HEADERS, STRIDE_HEADERS, write_workbook
 
@@ -16,7 +17,7 @@ def _result() -> WalkResult:
         StrideRecord(2, "right", 0.6, 1.2, 0.15, 0.1, 0.1, 0.91, 0.9, np.bool_(False), math.inf,
                      4.25, fell=True),
     ]
-    return WalkResult("fell", "torso pitch", strides, {}, float("nan"), 0.2, 0.0, False, 0.0,
+    return WalkResult(Outcome.FELL, "torso pitch", strides, {}, float("nan"), 0.2, 0.0, False, 0.0,
                       1.2, 3.0)
 
 

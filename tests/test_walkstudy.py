@@ -27,6 +27,18 @@ def test_the_grid_is_documented_and_no_two_walks_share_a_folder(config):
     assert not [s for t in plan(config, SweepOptions(seeds=1)) for s in t if s.phase == "walk"]
 
 
+def test_with_biped12_the_study_plans_free_walks_through_the_same_walk(config):
+    import dataclasses
+
+    free = dataclasses.replace(config, walk=dataclasses.replace(config.walk, robot="biped12"))
+    tasks = plan(free, SweepOptions(results=Path("r"), seeds=2, study="walk", walk_positions=3))
+    specs = [s for t in tasks for s in t]
+    assert len(tasks) == len(specs) == 6  # 3 positions x 2 seeds, one free walk each
+    assert all(s.free and s.folder.name.startswith("walk-biped12-none-") for s in specs)
+    assert all(s.outputs == (s.folder,) for s in specs)  # no sighting folder: it looks itself
+    assert len({s.folder for s in specs}) == 6
+
+
 def test_a_small_walk_study_runs_resumes_and_is_reported(cli, tmp_path):
     args = ("reproduce", "--study", "walk", "--walk-positions", "2", "--jobs", "1",
             "--no-report", "--results", tmp_path)

@@ -25,20 +25,14 @@ from pathlib import Path
 from biped_cli.atomic import atomic_dir
 from biped_cli.config import Config, dump_yaml
 from biped_cli.config.limits import MAX_BALL_M, check_walk_size
-from biped_cli.errors import (
-    BallLostError,
-    ConfigError,
-    MissedError,
-    NotFoundError,
-    UnreachableError,
-    WalkFellError,
-)
+from biped_cli.errors import ConfigError, NotFoundError, UnreachableError, WalkFellError
 from biped_cli.experiments.runfolder import ensure_writable, now, write_metadata
 from biped_cli.experiments.scenario import sight, with_scenario
 from biped_cli.learning.store import LookupStore
 from biped_cli.locomotion import metrics
 from biped_cli.locomotion.curves import Reference, gait_reference
 from biped_cli.locomotion.gait import THESIS_GAIT, scaled
+from biped_cli.locomotion.protocol import Outcome
 from biped_cli.locomotion.trajectory import obtain_tables, table_curves
 from biped_cli.locomotion.walking import walk
 from biped_cli.outputs.walk import write_walk_outputs
@@ -188,7 +182,7 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
         result = walk(config, ref, xy, info["seen_ball_xy_m"][0], slip,
                       reference_bgr=load_reference(config.vision))
         timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
-        info.update(_walk_info(result), **metrics.summary(result, ref))
+        info.update(result_info(result), **metrics.summary(result, ref))
     with atomic_dir(folder) as tmp:
         t0 = time.perf_counter()
         label = {"guide": w.guide_mode, "trajectory": w.trajectory, "phase": info["phase"]}
@@ -203,9 +197,10 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
     return WalkOutcome(folder, json.loads((folder / "run.json").read_text(encoding="utf-8")))
 
 
-def _walk_info(result) -> dict:
+def result_info(result) -> dict:
+    """run.json's walk keys, from the result (written once, with the mission's keys)."""
     return {
-        "outcome": result.outcome, "fall_reason": result.fall_reason,
+        "outcome": result.outcome.value, "fall_reason": result.fall_reason,
         "stop_gap_m": result.stop_gap_m, "falls": result.falls,
         # steps that landed: a walk that fell counts the steps before the fall
         "strides": sum(not s.fell for s in result.strides),
@@ -229,27 +224,31 @@ def _kick_info(result) -> dict:
 
 
 def raise_for(outcome: WalkOutcome) -> None:
-    """The error of an outcome other than reached (each with its own exit code)."""
+    """The error of an outcome other than reached: ``Outcome.error`` gives its exit code."""
     info = outcome.info
     where = f"; see {outcome.folder}"
-    if info["outcome"] == "reached" and info.get("kick_fell"):
+    kind = Outcome(info["outcome"])
+    if kind is Outcome.REACHED and info.get("kick_fell"):
         raise WalkFellError(f"the robot reached the ball, then fell during the kick "
                             f"({info['kick']['fall_reason']}){where}")
-    if info["outcome"] == "fell":
-        raise WalkFellError(f"the robot fell ({info['fall_reason']}) after "
-                            f"{info['strides']} steps{where}")
-    if info["outcome"] == "missed" and info.get("reason"):
-        raise MissedError(f"the robot missed the ball: {info['reason']}{where}")
-    if info["outcome"] == "ball_lost":
-        reason = info.get("reason") or (
+    if kind.error is not None:
+        raise kind.error(f"{_why(kind, info)}{where}")
+
+
+def _why(kind: Outcome, info: dict) -> str:
+    """The one-line message of an outcome other than reached."""
+    if kind is Outcome.FELL:
+        return f"the robot fell ({info['fall_reason']}) after {info['strides']} steps"
+    if kind is Outcome.MISSED and info.get("reason"):
+        return f"the robot missed the ball: {info['reason']}"
+    if kind is Outcome.BALL_LOST:
+        return info.get("reason") or (
             f"the ball was lost from the camera's view after {info['strides']} strides; the "
             "robot stopped")
-        raise BallLostError(f"{reason}{where}")
-    if info["outcome"] == "unreachable":
-        raise UnreachableError(f"{info['reason']}{where}")
-    if info["outcome"] == "missed":
-        lo, hi = info["stop_band_m"]
-        why = (f"the ball was pushed {info['ball_moved_m']:.2f} m before the stop"
-               if info["ball_moved_m"] > 0.01 else
-               f"it stopped {info['stop_gap_m']:.2f} m from the ball, outside {lo}-{hi} m")
-        raise MissedError(f"the robot stopped standing but missed the ball: {why}{where}")
+    if kind is Outcome.UNREACHABLE:
+        return info["reason"]
+    lo, hi = info["stop_band_m"]
+    why = (f"the ball was pushed {info['ball_moved_m']:.2f} m before the stop"
+           if info["ball_moved_m"] > 0.01 else
+           f"it stopped {info['stop_gap_m']:.2f} m from the ball, outside {lo}-{hi} m")
+    return f"the robot stopped standing but missed the ball: {why}"

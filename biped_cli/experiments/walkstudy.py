@@ -13,6 +13,11 @@ where the tables walk learns its segment tables (grid backend, about half a seco
 them. Folders: ``seed-NN/walk-<trajectory>-<guide>-x<X>-y<Y>-s<seed>-<hash>`` and the
 sighting's ``seed-NN/detect-ball-...``: seed, trajectory and position are in every name, so
 no two walks share a folder. A walk whose folder exists is complete (it appears whole).
+
+With ``walk.robot: biped12`` in the config, the study plans free walks instead (beyond the
+thesis; one per seed and position, no tables, no sighting folder: the free walker looks for
+itself), named as ``biped walk --robot biped12`` names them. Both kinds go through the same
+``experiments.walk.run_walk`` and are read back only from their run.json.
 """
 
 from __future__ import annotations
@@ -33,6 +38,7 @@ START_TOE_M = 0.15  # the sole reaches 0.15 m ahead of the ankles, which stand a
 GAPS_M = tuple(float(d) for d in np.linspace(0.8, 3.0, 20))
 LATERALS_M = (-0.1, -0.05, 0.0, 0.05, 0.1)
 TRAJECTORIES = ("tables", "gait")
+FREE = "free"  # the free walk's kind: biped12, no trajectory of tables or gait
 
 
 def positions(ball_radius_m: float, n: int | None = None) -> tuple[tuple[float, float], ...]:
@@ -55,13 +61,24 @@ class WalkSpec:
     phase: str = "walk"
 
     @property
+    def free(self) -> bool:
+        """A free walk (biped12) rather than the thesis walk."""
+        return self.config.walk.robot == "biped12"
+
+    @property
     def folder(self) -> Path:
         """The walk's run folder (named as ``biped walk`` names it)."""
+        if self.free:
+            from biped_cli.experiments.freewalk import folder_name as free_name
+
+            return self.results / free_name(self.config, self.ball_xy)
         return self.results / folder_name(self.config, self.ball_xy)
 
     @property
     def outputs(self) -> tuple[Path, ...]:
-        """Every folder the walk writes: its run folder and its sighting's."""
+        """Every folder the walk writes: its run folder and (thesis walk) its sighting's."""
+        if self.free:
+            return (self.folder,)
         return self.folder, detection_folder(self.results, self.config.vision, self.ball_xy)
 
     def complete(self) -> bool:
@@ -76,19 +93,23 @@ class WalkSpec:
 
 
 def _with(config: Config, trajectory: str) -> Config:
-    walk = dataclasses.replace(config.walk, trajectory=trajectory)
-    config = validate(dataclasses.replace(config, walk=walk))
+    if trajectory != FREE:
+        walk = dataclasses.replace(config.walk, trajectory=trajectory)
+        config = dataclasses.replace(config, walk=walk)
+    config = validate(config)
     check_walk_size(config)  # before the sweep starts, as `biped walk` does before it walks
     return config
 
 
 def walk_tasks(seeded: list[tuple[Config, Path]], n_positions: int | None = None,
                trajectories: tuple[str, ...] = TRAJECTORIES) -> list[tuple[WalkSpec, ...]]:
-    """One task per (seed, position) of ``seeded`` (each seed's config and its folder)."""
+    """One task per (seed, position) of ``seeded`` (each seed's config and its folder): the
+    thesis walk on each of ``trajectories``, or with ``walk.robot: biped12`` one free walk."""
     tasks = []
     for config, where in seeded:
+        kinds = (FREE,) if config.walk.robot == "biped12" else trajectories
         for x, y in positions(config.vision.ball_radius_m, n_positions):
             store = where / f"lookup-walk-x{x:.2f}-y{y:.2f}.sqlite"
             tasks.append(tuple(WalkSpec(_with(config, kind), (x, y), where, store)
-                               for kind in trajectories))
+                               for kind in kinds))
     return tasks

@@ -42,6 +42,11 @@ class PeriodicCubic:
         d, (c3, c2, c1, _) = self._piece(t_s)
         return (3.0 * c3 * d + 2.0 * c2) * d + c1
 
+    def value_rate(self, t_s: float) -> tuple[float, float]:
+        """``value`` and ``rate`` at once (one piece lookup)."""
+        d, (c3, c2, c1, c0) = self._piece(t_s)
+        return ((c3 * d + c2) * d + c1) * d + c0, (3.0 * c3 * d + 2.0 * c2) * d + c1
+
 
 def hermite_pieces(x, y, dydx) -> np.ndarray:
     """(4, n-1) coefficients (c3, c2, c1, c0 per piece, local time from each knot) of the
@@ -142,6 +147,12 @@ class Reference:
         """Joint rates (deg/s) of ``leg`` at pattern phase ``phase_s``."""
         t = phase_s + self.offset_s(leg)
         return {j: c.rate(t) for j, c in self.curves[leg].items()}
+
+    def angles_rates(self, leg: str, phase_s: float) -> tuple[dict, dict]:
+        """``angles`` and ``rates`` of ``leg`` at once (the walk asks both every step)."""
+        t = phase_s + self.offset_s(leg)
+        both = {j: c.value_rate(t) for j, c in self.curves[leg].items()}
+        return {j: v for j, (v, _) in both.items()}, {j: r for j, (_, r) in both.items()}
 
 
 def gait_reference(pattern: GaitPattern) -> Reference:

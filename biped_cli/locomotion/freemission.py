@@ -25,7 +25,8 @@ from biped_cli.locomotion.freeeyes import FreeEyes
 from biped_cli.locomotion.freesense import Estimator, Senses, tilt
 from biped_cli.locomotion.freewalk import FreeWalker, walking_heights
 from biped_cli.locomotion.lipm import omega
-from biped_cli.locomotion.records import FreeStride, FreeWalkResult, Outcome
+from biped_cli.locomotion.protocol import Outcome
+from biped_cli.locomotion.records import FreeStride, FreeWalkResult
 from biped_cli.sim import stability
 from biped_cli.sim.freeworld import FreeWorld
 from biped_cli.sim.walkworld import Motors
@@ -154,7 +155,7 @@ class FreeMission:
             r = self.senses.read()
             if self.mode == "stand" and ctl.t >= fc.stand_s:
                 self._first_look()
-            w.drive(ctl.command(r))
+            w.drive(ctl.command(r).angles_rad)
             if self.push and not pushed and w.sim_time_s >= self.push["time_s"]:
                 a = math.radians(self.push["direction_deg"])
                 f = self.push["force_n"]

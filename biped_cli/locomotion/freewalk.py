@@ -34,6 +34,7 @@ from biped_cli.locomotion.bodymodel import BodyModel
 from biped_cli.locomotion.freesense import Estimator, Reading
 from biped_cli.locomotion.legik import leg_ik, rot_z, to_urdf
 from biped_cli.locomotion.lipm import PreviewAxis, omega, preview_gains
+from biped_cli.locomotion.protocol import Targets
 
 PLAN_STEPS = 8  # landings planned ahead (the preview needs about three)
 ADJUST_UNTIL = 0.8  # the landing may move until this fraction of the swing
@@ -147,8 +148,8 @@ class FreeWalker:
             self.stage = "settle"
 
     # --------------------------------------------------------------- command
-    def command(self, r: Reading) -> dict[str, float]:
-        """Joint targets (rad, by URDF name) for this control period."""
+    def command(self, r: Reading) -> Targets:
+        """Joint targets (rad, by URDF name) for this control period (``protocol.Controller``)."""
         self.landed_now = None
         self.est.update(r, self.support)
         if self.axes is None:
@@ -173,7 +174,7 @@ class FreeWalker:
                 self.settle_t += self.dt
         self.t += self.dt
         self.last_command = self._joints(r, c_cmd, tz, feet)
-        return self.last_command
+        return Targets(self.last_command)
 
     def _pattern_tick(self) -> np.ndarray:
         c = self.cfg

@@ -55,7 +55,7 @@ def leg_ik(geo: LegGeometry, dx_m: float, dz_m: float) -> kin.Leg:
     knee = math.acos(max(-1.0, min(1.0, cos_k)))
     alpha = math.atan2(dx_m, dz_m)
     thigh = alpha + math.atan2(s_len * math.sin(knee), t_len + s_len * math.cos(knee))
-    return thigh, knee, knee - thigh
+    return kin.leg(thigh, knee, knee - thigh)
 
 
 def plan_kick(geo: LegGeometry, leading: str, dx_m: float, gap_est_m: float,
@@ -94,30 +94,34 @@ PHASE_S = {"shift": 1.2, "lift": 0.3, "swing": 0.3, "back": 0.5, "lower": 0.3, "
 BALL_STILL_MPS = 0.02
 
 
-def kick(ctl, cfg, after_tick=lambda: None) -> dict:
-    """Kick from the reached stop of ``ctl`` (a ``WalkController``), then watch the ball roll.
+def kick(task, cfg, after_tick=lambda: None) -> dict:
+    """Kick from the reached stop of ``task`` (a ``task.ThesisWalk``), then watch the ball roll.
 
+    The plan comes from the robot's own estimates (the controller's stance by leg FK, its
+    odometry and last aim); each step holds a pose through the task (``ThesisWalk.hold``).
     Returns the kick's record: whether the foot touched the ball, how far the ball rolled
     (m, simulation truth) and for how long, and a fall with its reason (the kick ends there).
     """
-    world, geo, dt = ctl.w, ctl.w.geometry, ctl.w.physics.time_step_s
-    leading = ctl.strides[-2].leg  # the last foot to land: nearest the ball
-    dx = ctl.fk_dx(ctl.sense(), leading)
-    gap_est = (ctl.target + cfg.band_centre_m - ctl.odo.toe_x) if ctl.target is not None else 0.0
+    world = task.world
+    geo, dt = world.geometry, world.physics.time_step_s
+    leading, dx = task.stance()  # the last foot to land: nearest the ball
+    p = task.progress()
+    gap_est = (p.aim_toe_x_m + cfg.band_centre_m - p.toe_x_m) if p.aim_toe_x_m is not None \
+        else 0.0
     kp = plan_kick(geo, leading, dx, gap_est, cfg.kick_through_m)
     ball0 = world.ball_position()
     touched, t0 = False, world.sim_time_s
     for phase in PHASES:
         n = max(1, round(PHASE_S[phase] / dt))
         for i in range(n):
-            if not ctl.pose_tick(kick_pose(geo, kp, phase, (i + 1) / n), "kick"):
-                return _record(world, kp, ball0, touched, t0, ctl.fall, phase, False)
+            if not task.hold(kick_pose(geo, kp, phase, (i + 1) / n), "kick"):
+                return _record(world, kp, ball0, touched, t0, task.fall, phase, False)
             touched = touched or world.ball_touched()
             after_tick()
     final, last = kick_pose(geo, kp, "stand", 1.0), world.ball_position()
     for _ in range(round(cfg.kick_roll_max_s / dt)):
-        if not ctl.pose_tick(final, "kick"):
-            return _record(world, kp, ball0, touched, t0, ctl.fall, "stand", False)
+        if not task.hold(final, "kick"):
+            return _record(world, kp, ball0, touched, t0, task.fall, "stand", False)
         after_tick()
         now = world.ball_position()
         if float(math.dist(now[:2], last[:2])) / dt < BALL_STILL_MPS:

@@ -6,10 +6,10 @@ Workbooks, CSV and plots are rendered from these afterwards (``outputs.walk``).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from enum import Enum
 
 import numpy as np
 
+from biped_cli.locomotion.protocol import Outcome
 from biped_cli.sim.model import JOINT_NAMES
 
 STAGES = {"stand": 0, "walk": 1, "stop": 2, "still": 3, "kick": 4}
@@ -45,7 +45,7 @@ class StrideRecord:
 class WalkResult:
     """The outcome of a walk and its records."""
 
-    outcome: str  # reached, fell, ball_lost (unreachable is decided before walking)
+    outcome: Outcome  # reached, fell, ball_lost, missed (unreachable: decided before walking)
     fall_reason: str | None
     strides: list[StrideRecord]
     ticks: dict[str, np.ndarray]
@@ -65,16 +65,6 @@ class WalkResult:
     def falls(self) -> int:
         """Number of falls (0 or 1: a fall ends the walk)."""
         return int(self.fall_reason is not None)
-
-
-class Outcome(str, Enum):
-    """How a walk ended; ``errors.WALK_EXIT`` maps each to the CLI's exit code."""
-
-    REACHED = "reached"
-    FELL = "fell"
-    BALL_LOST = "ball_lost"
-    UNREACHABLE = "unreachable"
-    MISSED = "missed"
 
 
 @dataclass

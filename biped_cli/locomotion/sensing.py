@@ -1,11 +1,38 @@
-"""What the walking robot senses of its own progress: filtered touchdowns and odometry.
+"""What the thesis walk's robot senses (``Readings``), and of its own progress: filtered
+touchdowns and odometry.
 
 Odometry uses foot placements only (encoders, IMU pitch), never the simulator's positions.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
+
+from biped_cli.sim.walkworld import FootLoads, WalkWorld
+
+
+@dataclass(frozen=True)
+class Readings:
+    """One instant's sensors of the thesis robot: encoders by URDF joint name (rad), the IMU's
+    torso pitch (rad, + forward) and pitch rate (rad/s), and the foot force sensors."""
+
+    t_s: float
+    q: dict[str, float]
+    pitch: float
+    rate: float
+    loads: FootLoads
+
+    def leg(self, side: str, joints) -> dict[str, float]:
+        """One leg's encoder angles, keyed by the model's joint names (without the side)."""
+        return {j: self.q[f"{side}_{j}"] for j in joints}
+
+
+def read(world: WalkWorld) -> Readings:
+    """Read every sensor of the thesis robot once."""
+    pitch, rate = world.torso_pitch()
+    return Readings(world.sim_time_s, world.joint_angles_rad(), pitch, rate, world.foot_loads())
 
 OTHER = {"left": "right", "right": "left"}
 

@@ -1,5 +1,5 @@
-"""One walk from standing to standing still: build the world, run the controller, watch the
-ball, score the stop.
+"""One walk from standing to standing still: build the world, hand it and the controller to
+the task (``locomotion.task``), watch the ball, score the stop.
 
 The ball in the world is where it really is; the controller aims at where the robot saw it
 (``seen_ball_x_m``), and, with ``walk.relocalize``, at where it sees it again from the live
@@ -18,11 +18,13 @@ import time
 import numpy as np
 
 from biped_cli.config import Config
-from biped_cli.locomotion.controller import WalkController
 from biped_cli.locomotion.curves import Reference
 from biped_cli.locomotion.eyes import Eyes, hip_estimate
 from biped_cli.locomotion.kick import kick
-from biped_cli.locomotion.records import TICK_FIELDS, WalkResult
+from biped_cli.locomotion.protocol import Outcome
+from biped_cli.locomotion.records import WalkResult
+from biped_cli.locomotion.task import ThesisWalk
+from biped_cli.sim.model import PITCH_JOINTS
 from biped_cli.sim.walkworld import Motors, WalkWorld
 
 MOVED_M = 0.01  # a ball that moved more than this (m) before the stop was pushed
@@ -37,11 +39,11 @@ def motors(config: Config) -> Motors:
 class Watch:
     """Re-localization at each touchdown, and the frames of the film."""
 
-    def __init__(self, config: Config, world: WalkWorld, ctl: WalkController,
+    def __init__(self, config: Config, task: ThesisWalk,
                  reference_bgr: np.ndarray | None) -> None:
-        self.cfg, self.world, self.ctl = config.walk, world, ctl
+        self.cfg, self.task, self.world = config.walk, task, task.world
         self.radius = config.vision.ball_radius_m
-        self.eyes = None if reference_bgr is None else Eyes(config, world, reference_bgr)
+        self.eyes = None if reference_bgr is None else Eyes(config, task.world, reference_bgr)
         self.misses, self.lost = 0, False
         self.seen_strides = 1
         self.film: list[tuple[float, np.ndarray, np.ndarray | None]] = []
@@ -49,9 +51,9 @@ class Watch:
 
     def after_tick(self) -> None:
         """Look again after a touchdown; keep a side-view frame every ``1 / gif_fps`` s."""
-        ctl, t = self.ctl, self.world.sim_time_s
-        if self.eyes is not None and len(ctl.strides) > self.seen_strides:
-            self.seen_strides = len(ctl.strides)
+        strides, t = self.task.strides, self.world.sim_time_s
+        if self.eyes is not None and len(strides) > self.seen_strides:
+            self.seen_strides = len(strides)
             self._look(t)
         if self.cfg.gif_fps > 0 and t >= self.next_frame_s:
             self.next_frame_s = t + 1.0 / self.cfg.gif_fps
@@ -60,26 +62,25 @@ class Watch:
             self.film.append((t, self.world.render_side(w, h), last))
 
     def _look(self, t: float) -> None:
-        ctl = self.ctl
-        landed = ctl.strides[-2]
+        ctl, gap = self.task.ctl, self.cfg.aim_gap_m
+        landed = self.task.strides[-2]
         if ctl.stage != "walk" or ctl.target is None:
             return
         q = self.world.joint_angles_rad()
         pitch = self.world.torso_pitch()[0]
-        leg = tuple(q[f"{landed.leg}_{j}"] for j in ("hip_pitch", "knee_pitch", "ankle_pitch"))
+        leg = {j: q[f"{landed.leg}_{j}"] for j in PITCH_JOINTS}
         hip_x, hip_z = hip_estimate(self.world, ctl.odo.ankle[landed.leg], pitch, leg)
-        guess = ctl.target + self.cfg.aim_gap_m + self.radius
-        look = self.eyes.look(t, hip_x, hip_z, pitch, guess)
+        look = self.eyes.look(t, hip_x, hip_z, pitch, ctl.target + gap + self.radius)
         landed.ball_found = look.found
         if look.found:
             self.misses = 0
-            ctl.target = look.ball_x_est_m - self.radius - self.cfg.aim_gap_m
-            landed.est_distance_m = ctl.target + self.cfg.aim_gap_m - ctl.odo.toe_x
+            ctl.aim(look.ball_x_est_m - self.radius - gap)
+            landed.est_distance_m = ctl.target + gap - ctl.odo.toe_x
         elif look.expected_in_view:
             self.misses += 1
             if self.misses >= self.cfg.lost_after_misses:
                 self.lost = True
-                ctl.target = ctl.odo.toe_x  # stop safely at the next step
+                ctl.aim(ctl.odo.toe_x)  # stop safely at the next step
 
     def close(self) -> None:
         """Release the camera's renderer."""
@@ -99,41 +100,42 @@ def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
         if ball_xy_m is not None:
             world.add_ball(float(ball_xy_m[0]), float(ball_xy_m[1]), radius, cfg.ball_mass_kg)
         target = None if seen_ball_x_m is None else seen_ball_x_m - radius - cfg.aim_gap_m
-        ctl = WalkController(world, ref, cfg, target, slip_m)
-        ctl.ball_radius_m = radius
-        ctl.max_steps = max_steps
-        watch = Watch(config, world, ctl,
+        task = ThesisWalk(world, ref, cfg, slip_m, target, radius, max_steps)
+        watch = Watch(config, task,
                       reference_bgr if cfg.relocalize and ball_xy_m is not None else None)
         ball0, torso0 = world.ball_position(), world.torso_pose()[0][0]
-        touched, kicked = False, None
+        touched, kicked = [False], None
+
+        def after_tick() -> None:
+            touched[0] = touched[0] or world.ball_touched()
+            watch.after_tick()
+
         try:
-            while ctl.tick():
-                touched = touched or world.ball_touched()
-                watch.after_tick()
-            result = _score(world, ctl, watch, radius, ball0, torso0, touched, t0)
-            if cfg.kick and result.outcome == "reached":
-                kicked = kick(ctl, cfg, watch.after_tick)
+            task.run(after_tick)
+            result = _score(world, task, watch, radius, ball0, torso0, touched[0], t0)
+            if cfg.kick and result.outcome is Outcome.REACHED:
+                kicked = kick(task, cfg, watch.after_tick)
         finally:
             watch.close()
         if kicked is not None:  # the ticks and the clocks run on through the kick
-            rows = np.array(ctl.rows, dtype=float).reshape(-1, len(TICK_FIELDS))
             result = dataclasses.replace(
                 result, kick=kicked, sim_s=world.sim_time_s, wall_s=time.perf_counter() - t0,
-                ticks={name: rows[:, i] for i, name in enumerate(TICK_FIELDS)})
+                ticks=task.ticks())
     return result
 
 
-def _score(world, ctl, watch, radius, ball0, torso0, touched, t0) -> WalkResult:
-    """The walk's result from the world's truth and the controller's records."""
+def _score(world, task: ThesisWalk, watch, radius, ball0, torso0, touched, t0) -> WalkResult:
+    """The walk's result from the world's truth and the task's records."""
     ball1 = world.ball_position()
     moved = 0.0 if ball0 is None else float(np.linalg.norm(ball1[:2] - ball0[:2]))
     gap = float("nan") if ball1 is None else float(ball1[0] - radius - world.leading_toe_x())
-    rows = np.array(ctl.rows, dtype=float).reshape(-1, len(TICK_FIELDS))
-    outcome = "fell" if ctl.fall else ("ball_lost" if watch.lost else "reached")
+    fell = task.fall is not None
+    outcome = Outcome.FELL if fell else (Outcome.BALL_LOST if watch.lost else Outcome.REACHED)
     lo, hi = watch.cfg.stop_band_m
-    if outcome == "reached" and ball0 is not None and (moved > MOVED_M or not lo <= gap <= hi):
-        outcome = "missed"  # it stopped, but not in front of an untouched ball
-    reason = ctl.fall
+    if outcome is Outcome.REACHED and ball0 is not None and (
+            moved > MOVED_M or not lo <= gap <= hi):
+        outcome = Outcome.MISSED  # it stopped, but not in front of an untouched ball
+    reason = task.fall
     if reason is not None and abs(roll := world.torso_roll_deg()) > 10.0:
         reason += f", torso rolled {abs(roll):.0f} deg sideways"  # no ankle roll to catch it
     looks = [] if watch.eyes is None else [
@@ -142,8 +144,8 @@ def _score(world, ctl, watch, radius, ball0, torso0, touched, t0) -> WalkResult:
     return WalkResult(
         outcome=outcome,
         fall_reason=reason,
-        strides=ctl.strides if ctl.fall else ctl.strides[:-1],
-        ticks={name: rows[:, i] for i, name in enumerate(TICK_FIELDS)},
+        strides=task.strides if fell else task.strides[:-1],
+        ticks=task.ticks(),
         stop_gap_m=gap,
         distance_walked_m=float(world.torso_pose()[0][0] - torso0),
         ball_moved_m=moved,

@@ -40,7 +40,7 @@ def run_rows(result: WalkResult, label: dict, ball_xy=None,
     kick = {} if result.kick is None else {
         "kick_touched": result.kick["touched"], "kick_roll_m": _num(result.kick["roll_m"]),
         "kick_fell": result.kick["fell"]}
-    run = {**label, **where, **band, "outcome": result.outcome,
+    run = {**label, **where, **band, "outcome": result.outcome.value,
            "stop_gap_m": _num(result.stop_gap_m), "ball_moved_m": _num(result.ball_moved_m),
            "falls": result.falls, "strides": sum(not s.fell for s in result.strides), **kick}
     return [[k, v] for k, v in run.items()]

@@ -48,10 +48,26 @@ with silent_stdout():
     import pybullet_data
     from pybullet_utils.bullet_client import BulletClient
 
-__all__ = ["connect", "pybullet", "pybullet_data", "silent_stdout"]
+__all__ = ["Client", "connect", "pybullet", "pybullet_data", "silent_stdout"]
 
 
-def connect() -> BulletClient:
+class Client(BulletClient):
+    """A ``BulletClient`` that binds each PyBullet function to its client once.
+
+    The base class looks the function up and wraps it anew (``inspect`` and
+    ``functools.partial``) on every attribute access; a walk makes about 20 calls per physics
+    step, and that wrapping cost it about a fifth of raw PyBullet's stepping. ``disconnect`` is
+    never kept, so the base class still marks the client closed when it is looked up.
+    """
+
+    def __getattr__(self, name: str):
+        attribute = super().__getattr__(name)
+        if name != "disconnect" and callable(attribute):
+            self.__dict__[name] = attribute
+        return attribute
+
+
+def connect() -> Client:
     """A new headless (DIRECT) PyBullet client, never the global one; connect chatter silenced."""
     with silent_stdout():
-        return BulletClient(connection_mode=pybullet.DIRECT)
+        return Client(connection_mode=pybullet.DIRECT)
