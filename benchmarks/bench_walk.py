@@ -67,8 +67,12 @@ def main() -> None:
                             phys.solver_iterations)
     print(f"bare PyBullet loop, same URDF, guide and {t['simulated_s']:.1f} simulated s "
           f"({steps} steps), no camera: {bare:.2f} s")
+    seen = sum(SPENT.values())
     print(f"walk loop / bare loop: {t['walk_s'] / bare:.2f} (target <= 1.5); load average "
           f"{os.getloadavg()[0]:.2f} on 2 cores")
+    print(f"  of which renders and detection / bare loop: {seen / bare:.2f}; the rest of the "
+          f"walk loop (physics, controller, task, records) / bare loop: "
+          f"{(t['walk_s'] - seen) / bare:.2f}")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
-"""The walking controller: a reference pattern, the balance terms of thesis Table 5.1,
-landing timing, odometry from foot placements, the stop decision and the stop itself.
+"""The thesis walking controller: a reference pattern, the balance terms of thesis Table 5.1,
+landing timing, odometry from foot placements, and the stop itself.
 
 Stages (thesis 5.4.2): stand on both feet -> walk (the pattern's amplitude ramps in over
 ``walk.blend_cycles`` periods; lift left, lower, lift right, lower ...) -> stop (a blend to

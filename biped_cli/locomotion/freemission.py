@@ -1,8 +1,9 @@
 """One free walk to the ball (biped12, no guide): look, turn to search if need be, walk on
 its own feet toward the ball re-localizing it at every touchdown, stop facing it, score.
 
-The task (stop pose, search, fall test, scoring) is handed the world and the controller; the
-controller sees only sensor readings (``freesense``). The stop aims the leading toes
+The task (stop pose, search, fall test, scoring) is handed the world and the controller (a
+``protocol.Controller``: ``FreeWalker.command`` turns ``freesense`` readings into
+``protocol.Targets``); the controller sees only sensor readings. The stop aims the leading toes
 ``free.stop_aim_m`` short of the ball's surface, the feet side by side, facing the ball. A
 ball never found, or missed at ``walk.lost_after_misses`` touchdowns in a row while it should
 be in view, is lost: the robot stops where it is. A fall ends the walk; nothing is ever reset.
