@@ -6,12 +6,14 @@ Per physics step it reads the sensors (``sensing.read``), asks the controller fo
 controller's estimates beside the simulator's truth), and it owns the stop decision the
 controller asks for at every landing (``should_stop``: stop where the gap after stopping now
 is nearer the band centre than after one more typical step). The walk ends when the robot
-stands still (settled, or ``walk.settle_max_s``), falls, or walks past ``walk.max_walk_s``.
+stands still (settled, or ``walk.settle_max_s``), falls, or walks past ``walk.max_walk_s``;
+``score`` then turns the world's truth and the records into the ``records.WalkResult``.
 """
 
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable
 
 import numpy as np
@@ -21,12 +23,13 @@ from biped_cli.locomotion import kinematics as kin
 from biped_cli.locomotion.controller import Progress, WalkController
 from biped_cli.locomotion.curves import Reference
 from biped_cli.locomotion.falls import fall_reason
-from biped_cli.locomotion.protocol import Targets
-from biped_cli.locomotion.records import STAGES, TICK_FIELDS, StrideRecord
+from biped_cli.locomotion.protocol import Outcome, Targets
+from biped_cli.locomotion.records import STAGES, TICK_FIELDS, StrideRecord, WalkResult
 from biped_cli.locomotion.sensing import OTHER, Readings, read
 from biped_cli.sim.model import JOINT_NAMES
 from biped_cli.sim.walkworld import WalkWorld
 
+MOVED_M = 0.01  # a ball that moved more than this (m) before the stop was pushed
 DEGREES = [i for i, name in enumerate(TICK_FIELDS) if name.endswith("_deg")]
 
 
@@ -44,7 +47,9 @@ class ThesisWalk:
         self.strides = [StrideRecord(0, "left", cfg.stand_s)]
         self.rows: list[list[float]] = []
         self.fall: str | None = None
+        self.touched = False  # the ball touched during the walk (before any kick)
         self._cmd = dict.fromkeys(JOINT_NAMES, 0.0)
+        self._ball0, self._torso0_x = world.ball_position(), world.torso_pose()[0][0]
 
     # ---------------------------------------------------------------- decisions
     def should_stop(self, p: Progress) -> bool:
@@ -72,6 +77,7 @@ class ThesisWalk:
     def run(self, after_tick: Callable[[], None] = lambda: None) -> None:
         """Walk until the robot stands still, falls or runs out of time."""
         while self.tick():
+            self.touched = self.touched or self.world.ball_touched()
             after_tick()
 
     def tick(self) -> bool:
@@ -153,6 +159,31 @@ class ThesisWalk:
              float("nan") if zmp is None else zmp, loads.force["left"], loads.force["right"],
              float(ctl.contact["left"].loaded), float(ctl.contact["right"].loaded)]
             + [cmd[n] for n in JOINT_NAMES] + [q[n] for n in JOINT_NAMES])
+
+    def score(self, lost: bool, looks: list, film: list, t0: float) -> WalkResult:
+        """The walk's result from the world's truth and the records (``lost``: the eyes lost
+        the ball; ``t0``: the walk's start on the wall clock)."""
+        w, radius = self.world, self.ball_radius_m
+        ball0, ball1 = self._ball0, w.ball_position()
+        moved = 0.0 if ball0 is None else float(np.linalg.norm(ball1[:2] - ball0[:2]))
+        gap = float("nan") if ball1 is None else float(ball1[0] - radius - w.leading_toe_x())
+        fell = self.fall is not None
+        outcome = Outcome.FELL if fell else (Outcome.BALL_LOST if lost else Outcome.REACHED)
+        lo, hi = self.cfg.stop_band_m
+        if outcome is Outcome.REACHED and ball0 is not None and (
+                moved > MOVED_M or not lo <= gap <= hi):
+            outcome = Outcome.MISSED  # it stopped, but not in front of an untouched ball
+        reason = self.fall
+        if reason is not None and abs(roll := w.torso_roll_deg()) > 10.0:
+            reason += f", torso rolled {abs(roll):.0f} deg sideways"  # no ankle roll to catch it
+        return WalkResult(
+            outcome=outcome, fall_reason=reason,
+            strides=self.strides if fell else self.strides[:-1], ticks=self.ticks(),
+            stop_gap_m=gap, distance_walked_m=float(w.torso_pose()[0][0] - self._torso0_x),
+            ball_moved_m=moved, ball_touched=self.touched, end_speed_mps=w.torso_speed(),
+            sim_s=w.sim_time_s, wall_s=time.perf_counter() - t0,
+            foot_m=(w.geometry.ankle_to_toe_m, w.geometry.ankle_to_heel_m), looks=looks,
+            film=film)
 
     def ticks(self) -> dict[str, np.ndarray]:
         """The recorded ticks as columns (``records.TICK_FIELDS``)."""

@@ -1,5 +1,5 @@
 """One walk from standing to standing still: build the world, hand it and the controller to
-the task (``locomotion.task``), watch the ball, score the stop.
+the task (``locomotion.task``), watch the ball; the task scores the stop.
 
 The ball in the world is where it really is; the controller aims at where the robot saw it
 (``seen_ball_x_m``), and, with ``walk.relocalize``, at where it sees it again from the live
@@ -26,8 +26,6 @@ from biped_cli.locomotion.records import WalkResult
 from biped_cli.locomotion.task import ThesisWalk
 from biped_cli.sim.model import PITCH_JOINTS
 from biped_cli.sim.walkworld import Motors, WalkWorld
-
-MOVED_M = 0.01  # a ball that moved more than this (m) before the stop was pushed
 
 
 def motors(config: Config) -> Motors:
@@ -103,16 +101,13 @@ def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
         task = ThesisWalk(world, ref, cfg, slip_m, target, radius, max_steps)
         watch = Watch(config, task,
                       reference_bgr if cfg.relocalize and ball_xy_m is not None else None)
-        ball0, torso0 = world.ball_position(), world.torso_pose()[0][0]
-        touched, kicked = [False], None
-
-        def after_tick() -> None:
-            touched[0] = touched[0] or world.ball_touched()
-            watch.after_tick()
-
+        kicked = None
         try:
-            task.run(after_tick)
-            result = _score(world, task, watch, radius, ball0, torso0, touched[0], t0)
+            task.run(watch.after_tick)
+            looks = [] if watch.eyes is None else [
+                {"t_s": k.t_s, "expected_in_view": k.expected_in_view, "found": k.found,
+                 "ball_x_est_m": k.ball_x_est_m} for k in watch.eyes.looks]
+            result = task.score(watch.lost, looks, watch.film, t0)
             if cfg.kick and result.outcome is Outcome.REACHED:
                 kicked = kick(task, cfg, watch.after_tick)
         finally:
@@ -122,38 +117,3 @@ def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
                 result, kick=kicked, sim_s=world.sim_time_s, wall_s=time.perf_counter() - t0,
                 ticks=task.ticks())
     return result
-
-
-def _score(world, task: ThesisWalk, watch, radius, ball0, torso0, touched, t0) -> WalkResult:
-    """The walk's result from the world's truth and the task's records."""
-    ball1 = world.ball_position()
-    moved = 0.0 if ball0 is None else float(np.linalg.norm(ball1[:2] - ball0[:2]))
-    gap = float("nan") if ball1 is None else float(ball1[0] - radius - world.leading_toe_x())
-    fell = task.fall is not None
-    outcome = Outcome.FELL if fell else (Outcome.BALL_LOST if watch.lost else Outcome.REACHED)
-    lo, hi = watch.cfg.stop_band_m
-    if outcome is Outcome.REACHED and ball0 is not None and (
-            moved > MOVED_M or not lo <= gap <= hi):
-        outcome = Outcome.MISSED  # it stopped, but not in front of an untouched ball
-    reason = task.fall
-    if reason is not None and abs(roll := world.torso_roll_deg()) > 10.0:
-        reason += f", torso rolled {abs(roll):.0f} deg sideways"  # no ankle roll to catch it
-    looks = [] if watch.eyes is None else [
-        {"t_s": k.t_s, "expected_in_view": k.expected_in_view, "found": k.found,
-         "ball_x_est_m": k.ball_x_est_m} for k in watch.eyes.looks]
-    return WalkResult(
-        outcome=outcome,
-        fall_reason=reason,
-        strides=task.strides if fell else task.strides[:-1],
-        ticks=task.ticks(),
-        stop_gap_m=gap,
-        distance_walked_m=float(world.torso_pose()[0][0] - torso0),
-        ball_moved_m=moved,
-        ball_touched=touched,
-        end_speed_mps=world.torso_speed(),
-        sim_s=world.sim_time_s,
-        wall_s=time.perf_counter() - t0,
-        foot_m=(world.geometry.ankle_to_toe_m, world.geometry.ankle_to_heel_m),
-        looks=looks,
-        film=watch.film,
-    )

@@ -203,5 +203,6 @@ class WalkWorld(Simulator):
         view = p.computeViewMatrix([target[0], -distance_m, 0.75], target, [0, 0, 1])
         proj = p.computeProjectionMatrixFOV(50.0, width / height, 0.05, 20.0)
         rgba = p.getCameraImage(width, height, viewMatrix=view, projectionMatrix=proj,
-                                renderer=p.ER_TINY_RENDERER, shadow=0)[2]
+                                renderer=p.ER_TINY_RENDERER, shadow=0,
+                                flags=p.ER_NO_SEGMENTATION_MASK)[2]  # the same RGB, ~10 % sooner
         return np.asarray(rgba, np.uint8).reshape(height, width, 4)[..., :3].copy()
