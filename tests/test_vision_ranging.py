@@ -199,7 +199,7 @@ def test_the_walks_look_records_its_ranging_error(config):
         try:
             q = world.joint_angles_rad()
             pitch = world.torso_pitch()[0]
-            leg = tuple(q[f"left_{j}"] for j in ("hip_pitch", "knee_pitch", "ankle_pitch"))
+            leg = {j: q[f"left_{j}"] for j in ("hip_pitch", "knee_pitch", "ankle_pitch")}
             hip_x, hip_z = hip_estimate(world, 0.0, pitch, leg)
             look = eyes.look(0.0, hip_x, hip_z, pitch, 1.5)
         finally:
