@@ -21,12 +21,14 @@ from pathlib import Path
 from walk_reference import bare_walk
 
 from biped_cli.config import resolve
+from biped_cli.experiments import walk as walk_mission
 from biped_cli.experiments.walk import WalkRequest, run_walk
 from biped_cli.sim import scene, walkworld
 from biped_cli.sim.model import resolve_urdf
 from biped_cli.vision import features
 
 SPENT: dict[str, float] = defaultdict(float)
+CPU: dict[str, float] = defaultdict(float)  # the same, process CPU seconds
 CALLS: dict[str, int] = defaultdict(int)
 
 
@@ -34,11 +36,12 @@ def _timed(owner, name: str, label: str) -> None:
     inner = getattr(owner, name)
 
     def wrapper(*args, **kwargs):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         try:
             return inner(*args, **kwargs)
         finally:
             SPENT[label] += time.perf_counter() - t0
+            CPU[label] += time.process_time() - c0
             CALLS[label] += 1
 
     setattr(owner, name, wrapper)
@@ -49,9 +52,11 @@ def main() -> None:
     _timed(walkworld.WalkWorld, "render_side", "side view (walk.gif)")
     _timed(scene.SceneRenderer, "render", "camera render")
     _timed(features, "detect", "ball detection")
+    _timed(walk_mission, "walk", "walk loop")  # the walk alone, looks and frames included
     tmp = Path(tempfile.mkdtemp())
     for label in ("first (learns the tables)", "again (reuses them)"):
         SPENT.clear()
+        CPU.clear()
         CALLS.clear()
         t0 = time.perf_counter()
         out = run_walk(cfg, WalkRequest((3.0, 0.0), tmp, tmp / "lookup.sqlite"))
@@ -60,19 +65,28 @@ def main() -> None:
         print(f"{label}: {wall:.2f} s wall; outcome {info['outcome']}, gap "
               f"{info['stop_gap_m']:.3f} m, {info['strides']} strides, phase {info['phase']}")
         print("  split: " + ", ".join(f"{k} {v:.2f}" for k, v in t.items()))
-        print("  inside: " + ", ".join(f"{k} {SPENT[k]:.2f} s ({CALLS[k]} calls)" for k in SPENT))
+        print("  inside: " + ", ".join(f"{k} {SPENT[k]:.2f} s ({CALLS[k]} calls)" for k in SPENT
+                                       if k != "walk loop"))
         print(f"  real-time factor of the walk: {t['simulated_s'] / t['walk_s']:.1f}")
     phys = cfg.physics
+    c0 = time.process_time()
     bare, steps = bare_walk(resolve_urdf(phys.urdf), t["simulated_s"], phys.time_step_s,
                             phys.solver_iterations)
+    bare_cpu = time.process_time() - c0
     print(f"bare PyBullet loop, same URDF, guide and {t['simulated_s']:.1f} simulated s "
           f"({steps} steps), no camera: {bare:.2f} s")
-    seen = sum(SPENT.values())
+    seen = sum(v for k, v in SPENT.items() if k != "walk loop")
+    seen_cpu = sum(v for k, v in CPU.items() if k != "walk loop")
     print(f"walk loop / bare loop: {t['walk_s'] / bare:.2f} (target <= 1.5); load average "
           f"{os.getloadavg()[0]:.2f} on 2 cores")
     print(f"  of which renders and detection / bare loop: {seen / bare:.2f}; the rest of the "
           f"walk loop (physics, controller, task, records) / bare loop: "
           f"{(t['walk_s'] - seen) / bare:.2f}")
+    loop_cpu = CPU["walk loop"]
+    print(f"process CPU: walk loop {loop_cpu:.2f} s, of it renders and detection "
+          f"{seen_cpu:.2f} s, the rest {loop_cpu - seen_cpu:.2f} s; bare loop {bare_cpu:.2f} s "
+          f"(walk loop / bare {loop_cpu / bare_cpu:.2f}, the rest / bare "
+          f"{(loop_cpu - seen_cpu) / bare_cpu:.2f})")
 
 
 if __name__ == "__main__":
