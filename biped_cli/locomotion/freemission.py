@@ -1,8 +1,9 @@
 """One free walk to the ball (biped12, no guide): look, turn to search if need be, walk on
 its own feet toward the ball re-localizing it at every touchdown, stop facing it, score.
 
-The task (stop pose, search, fall test, scoring) is handed the world and the controller; the
-controller sees only sensor readings (``freesense``). The stop aims the leading toes
+The task (stop pose, search, fall test, scoring) is handed the world and the controller (a
+``protocol.Controller``: ``FreeWalker.command`` turns ``freesense`` readings into
+``protocol.Targets``); the controller sees only sensor readings. The stop aims the leading toes
 ``free.stop_aim_m`` short of the ball's surface, the feet side by side, facing the ball. A
 ball never found, or missed at ``walk.lost_after_misses`` touchdowns in a row while it should
 be in view, is lost: the robot stops where it is. A fall ends the walk; nothing is ever reset.
@@ -25,7 +26,8 @@ from biped_cli.locomotion.freeeyes import FreeEyes
 from biped_cli.locomotion.freesense import Estimator, Senses, tilt
 from biped_cli.locomotion.freewalk import FreeWalker, walking_heights
 from biped_cli.locomotion.lipm import omega
-from biped_cli.locomotion.records import FreeStride, FreeWalkResult, Outcome
+from biped_cli.locomotion.protocol import Outcome
+from biped_cli.locomotion.records import FreeStride, FreeWalkResult
 from biped_cli.sim import stability
 from biped_cli.sim.freeworld import FreeWorld
 from biped_cli.sim.walkworld import Motors
@@ -154,7 +156,7 @@ class FreeMission:
             r = self.senses.read()
             if self.mode == "stand" and ctl.t >= fc.stand_s:
                 self._first_look()
-            w.drive(ctl.command(r))
+            w.drive(ctl.command(r).angles_rad)
             if self.push and not pushed and w.sim_time_s >= self.push["time_s"]:
                 a = math.radians(self.push["direction_deg"])
                 f = self.push["force_n"]
