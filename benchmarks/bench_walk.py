@@ -58,7 +58,7 @@ def main() -> None:
         wall = time.perf_counter() - t0
         info, t = out.info, out.info["timings_s"]
         print(f"{label}: {wall:.2f} s wall; outcome {info['outcome']}, gap "
-              f"{info['stop_gap_m']:.3f} m, {info['strides']} strides, phase {info['phase']}")
+              f"{info['stop_gap_m']:.3f} m, {info['steps']} steps, phase {info['phase']}")
         print("  split: " + ", ".join(f"{k} {v:.2f}" for k, v in t.items()))
         print("  inside: " + ", ".join(f"{k} {SPENT[k]:.2f} s ({CALLS[k]} calls)" for k in SPENT))
         print(f"  real-time factor of the walk: {t['simulated_s'] / t['walk_s']:.1f}")

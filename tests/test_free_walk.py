@@ -39,7 +39,7 @@ def test_free_walk_reaches_the_ball_facing_it(walked):
     assert info["push"] is None and info["stop_aim_m"] == pytest.approx(0.175)
     # it looked at the start and at every touchdown while walking, with its own pose
     looks = info["looks"]
-    assert looks[0]["found"] and len(looks) >= info["strides"] - 1
+    assert looks[0]["found"] and len(looks) >= info["steps"] - 1
     assert info["ranging"] == "camera" and any("camera model" in a for a in info["aids"])
     errors = [abs(k["range_error_m"]) for k in looks if k["found"]]
     assert max(errors) < 0.1  # monocular ranging from the robot's own pose
@@ -52,7 +52,7 @@ def test_free_walk_writes_every_output(walked):
         assert (folder / name).is_file(), name
     wb = load_workbook(folder / "Walk.xlsx")
     rows = list(wb["Steps"].values)
-    assert rows[0][0] == "Step" and len(rows) - 1 == info["strides"]
+    assert rows[0][0] == "Step" and len(rows) - 1 == info["steps"]
     assert wb["Steps"].freeze_panes == "A2"
     run = dict(list(wb["Run"].values)[1:])
     assert run["outcome"] == "reached" and run["robot"] == "biped12"
@@ -70,7 +70,7 @@ def test_same_seed_same_walk(walked):
 
     again = free_walk(config, (1.2, 0.3), load_reference(config.vision))
     assert again.stop_gap_m == pytest.approx(info["stop_gap_m"], abs=1e-12)
-    assert len(again.strides) == info["strides"]
+    assert len(again.strides) == info["steps"]
 
 
 def test_without_its_balance_terms_the_free_walker_falls(cli, tmp_path):
@@ -112,7 +112,7 @@ def test_the_report_shows_the_free_walk(walked, tmp_path):
     damaged: list = []
     blocks = walk_blocks(folder.parent, tmp_path, damaged)
     assert damaged == []
-    (table,) = [b for b in blocks if isinstance(b, Table)]
+    (table,) = [b for b in blocks if isinstance(b, Table) and b.header[0] == "walks"]
     assert table.rows[0][:3] == ("1", "1", "0") and "beyond the thesis" in table.caption
 
 

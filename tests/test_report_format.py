@@ -17,7 +17,7 @@ def test_fixed_and_scientific_formats():
 
 
 def _walk(gap: float, jerk: float, **extra) -> dict:
-    return {"strides": 10, "outcome": "reached", "stop_gap_m": gap, "falls": 0,
+    return {"steps": 10, "outcome": "reached", "stop_gap_m": gap, "falls": 0,
             "distance_walked_m": 1.23456, "speed_mps": 0.1687, "tracking_rms_deg": 0.9312,
             "reference_jerk_deg_s3": jerk, **extra}
 
@@ -26,12 +26,12 @@ def test_the_walk_table_reads_at_one_precision_per_column():
     rows = [_row("tables", [_walk(0.1629, 191_400.0), _walk(0.1631, 190_000.0)], (0.05, 0.3)),
             _row("gait", [_walk(0.15, 47_400.0), _walk(0.1, 47_000.0)], (0.05, 0.3))]
     for row in rows:
-        mean, sd = row[5].split(" ± ")
+        mean, sd = row[5].split(" (")[0].split(" ± ")
         assert re.fullmatch(r"\d\.\d{3}", mean) and re.fullmatch(r"\d\.\d{3}", sd), row[5]
         assert re.fullmatch(r"\d\.\d{3}", row[6]) and re.fullmatch(r"\d\.\d{3}", row[7])
         assert re.fullmatch(r"\d\.\d{2}", row[8])
         assert re.fullmatch(r"\d\.\d{2} × 10[⁰¹²³⁴⁵⁶⁷⁸⁹]+", row[9]), row[9]
-    assert rows[0][5] == "0.163 ± 0.000" and rows[0][9] == "1.91 × 10⁵"
+    assert rows[0][5] == "0.163 ± 0.000 (0.163–0.163)" and rows[0][9] == "1.91 × 10⁵"
 
 
 def test_a_walks_only_report_says_where_it_wrote(cli, tmp_path, monkeypatch):

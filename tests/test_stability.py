@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from biped_cli.sim import stability
 from biped_cli.sim.stability import (
     center_of_pressure,
     convex_hull,
@@ -69,3 +70,33 @@ def test_sagittal_margin_uses_the_fore_aft_extent_only():
 def test_is_stable_needs_margin_upright_and_height(margin, tilt, height, stable):
     kw = dict(min_margin_m=0.01, max_tilt_deg=15.0, min_height_m=0.75)
     assert is_stable(margin, tilt, height, **kw) is stable
+
+
+def test_the_sole_polygon_is_the_hull_of_the_soles_rectangles():
+    """Two flat soles side by side: their 8 corners, the hull of both rectangles."""
+    flat = np.eye(3)
+    soles = [(np.array([0.0, 0.1, 0.1]), flat), (np.array([0.2, -0.1, 0.1]), flat)]
+    hull = stability.sole_polygon(soles, 0.15, 0.09, 0.045, below_m=0.1)
+    assert len(hull) == 6  # two inner corners fall inside
+    assert hull[:, 0].min() == pytest.approx(-0.09) and hull[:, 0].max() == pytest.approx(0.35)
+    assert hull[:, 1].min() == pytest.approx(-0.145) and hull[:, 1].max() == pytest.approx(0.145)
+    pitched = np.array([[np.cos(0.1), 0, np.sin(0.1)], [0, 1, 0], [-np.sin(0.1), 0, np.cos(0.1)]])
+    one = stability.sole_polygon([(np.zeros(3), pitched)], 0.15, 0.09, 0.045, below_m=0.1)
+    # a pitched sole's rectangle, seen from above: its bottom corners, turned
+    assert one[:, 0].max() == pytest.approx(0.15 * np.cos(0.1) - 0.1 * np.sin(0.1))
+    assert len(stability.sole_polygon([], 0.15, 0.09, 0.045)) == 0
+
+
+def test_the_guided_walks_margin_is_against_the_soles_not_the_contacts():
+    """A ZMP on the foremost contact point has no margin against the contacts; against the
+    sole in contact (heel at 0, toe at 0.24 m) it is 0.05 m inside."""
+    from biped_cli.sim.walkworld import FootLoads
+
+    hull = stability.sole_polygon([(np.array([0.09, 0.0, 0.1]), np.eye(3))], 0.15, 0.09,
+                                  0.045, below_m=0.1)
+    loads = FootLoads({"left": 100.0, "right": 0.0}, {"left": 5.0, "right": 0.0},
+                      {"left": [0.0, 0.05], "right": []}, None, hull)
+    assert loads.zmp_x() == pytest.approx(0.05)
+    assert loads.zmp_margin() == pytest.approx(0.05)
+    assert FootLoads({"left": 0.0, "right": 0.0}, {"left": 0.0, "right": 0.0},
+                     {"left": [], "right": []}, None).zmp_margin() == float("-inf")

@@ -76,19 +76,19 @@ def test_walk_reaches_the_ball_and_writes_its_folder(cli, tmp_path):
     # re-localized from the live camera at every touchdown while the ball is in view, with the
     # robot's own (odometry) camera pose: close to the truth, not equal to it
     looks = info["looks"]
-    assert len(looks) >= info["strides"] - 1 and info["relocalized"] >= len(looks) - 2
+    assert len(looks) >= info["steps"] - 1 and info["relocalized"] >= len(looks) - 2
     errors = [abs(k["ball_x_est_m"] - 1.1) for k in looks if k["found"]]
     assert max(errors) < 0.1 and min(errors) > 0.0
-    sheet = load_workbook(folder / "Walk.xlsx")["Strides"]
+    sheet = load_workbook(folder / "Walk.xlsx")["Steps"]
     rows = list(sheet.values)
-    assert rows[0][0] == "Stride" and len(rows) - 1 == info["strides"]
-    # same seed again: the tables are reused and the strides are identical
+    assert rows[0][0] == "Step" and len(rows) - 1 == info["steps"]
+    # same seed again: the tables are reused and the steps are identical
     first = [r[:2] + r[4:] for r in rows[1:]]
     code, _, err = _walk(cli, tmp_path)
     assert code == 0, err
     info2 = json.loads((folder / "run.json").read_text())
     assert info2["phase"] == "execution"
-    again = [r[:2] + r[4:] for r in list(load_workbook(folder / "Walk.xlsx")["Strides"].values)[1:]]
+    again = [r[:2] + r[4:] for r in list(load_workbook(folder / "Walk.xlsx")["Steps"].values)[1:]]
     assert again == first
     # the report's chapter-8 section reads the folder back: a verdict per thesis claim
     from biped_cli.report.doc import Table
@@ -97,7 +97,8 @@ def test_walk_reaches_the_ball_and_writes_its_folder(cli, tmp_path):
     (tmp_path / "rep").mkdir()
     blocks = walk_blocks(tmp_path, tmp_path / "rep")
     verdicts = next(b for b in blocks if isinstance(b, Table))
-    assert [row[2] for row in verdicts.rows] == ["holds", "holds", "holds"]
+    assert [row[2].split(";")[0] for row in verdicts.rows] == ["holds", "holds", "holds"]
+    assert "quantised gait: in 1 of 1 walks" in verdicts.rows[0][2]
     assert (tmp_path / "rep" / WALK_FIG).is_file()
 
 
@@ -129,6 +130,9 @@ class _BlindEyes:
         self.looks.append(look)
         return look
 
+    def snapshot(self, width, height):
+        return np.zeros((height, width, 3), np.uint8)
+
     def close(self):
         pass
 
@@ -143,7 +147,8 @@ def test_a_ball_missed_twice_in_view_is_lost_and_the_robot_stops(config):
         sim_time_s=1.0, joint_angles_rad=lambda: {f"{s}_{j}": 0.0 for s in ("left", "right")
                                                   for j in ("hip_pitch", "knee_pitch",
                                                             "ankle_pitch")},
-        torso_pitch=lambda: (0.0, 0.0), render_side=lambda w, h: np.zeros((h, w, 3), np.uint8),
+        torso_pitch=lambda: (0.0, 0.0),
+        render_side=lambda w, h, **view: np.zeros((h, w, 3), np.uint8),
         geometry=SimpleNamespace(thigh_m=0.38, shank_m=0.38, foot_height_m=0.1))
     ctl = SimpleNamespace(stage="walk", target=1.5, odo=SimpleNamespace(
         ankle={"left": 0.3, "right": 0.1}, toe_x=0.45),
@@ -161,10 +166,10 @@ def test_a_ball_missed_twice_in_view_is_lost_and_the_robot_stops(config):
 GRID = [(0.8, -0.1), (1.35, 0.1), (1.9, 0.0), (2.45, -0.05), (3.0, 0.05)]
 
 
-def test_walks_on_the_tables_reach_every_ball_of_a_grid(config, tmp_path):
-    """Issue 9's bar on a small grid (toe to ball surface 0.8-3.0 m, up to 0.1 m aside, the
-    tables trajectory, aiming at the true ball): every walk reached, no fall, the stop gap
-    inside walk.stop_band_m, the ball never touched."""
+def test_the_controller_aimed_at_the_true_ball_reaches_every_ball_of_a_grid(config, tmp_path):
+    """A controller test, not the mission: issue 9's bar on a small grid (toe to ball surface
+    0.8-3.0 m, up to 0.1 m aside, the tables trajectory, aiming at the true ball): every walk
+    reached, no fall, the stop gap inside walk.stop_band_m, the ball never touched."""
     from biped_cli.experiments.walk import reference
     from biped_cli.locomotion.walking import walk
 

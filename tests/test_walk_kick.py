@@ -19,12 +19,12 @@ def test_without_the_guide_the_robot_falls_and_says_after_how_many_steps(cli, tm
     info = json.loads((folder / "run.json").read_text())
     assert info["outcome"] == "fell" and info["falls"] == 1 and info["guide"] == "none"
     assert "sideways" in info["fall_reason"]  # no ankle roll: it tips over to one side
-    rows = list(load_workbook(folder / "Walk.xlsx")["Strides"].values)
+    rows = list(load_workbook(folder / "Walk.xlsx")["Steps"].values)
     fell = rows[0].index("Fell")
     landed = [r for r in rows[1:] if not r[fell]]
-    assert info["strides"] == len(landed) >= 1  # the steps before the fall
-    assert info["fell_in_stride"] == info["strides"] and rows[-1][fell]
-    assert f"after {info['strides']} steps" in err and info["fall_reason"] in err
+    assert info["steps"] == len(landed) >= 1  # the steps before the fall
+    assert info["fell_in_step"] == info["steps"] and rows[-1][fell]
+    assert f"after {info['steps']} steps" in err and info["fall_reason"] in err
 
 
 def test_kick_after_a_reached_stop_rolls_the_ball(cli, tmp_path):

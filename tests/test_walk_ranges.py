@@ -140,6 +140,6 @@ def test_the_sweeps_walk_positions_are_the_studys():
 def test_film_bytes_grow_with_size_rate_and_length():
     w = WalkConfig()
     base = limits.film_bytes(w)
-    assert base == (math.ceil(w.gif_fps * limits.walk_seconds(w)) + 1) * 240 * 180 * 8
+    assert base == (math.ceil(w.gif_fps * limits.walk_seconds(w)) + 1) * 320 * 240 * 8
     assert limits.film_bytes(dataclasses.replace(w, gif_fps=0.0)) == 0
-    assert limits.film_bytes(dataclasses.replace(w, gif_size_px=(480, 360))) == 4 * base
+    assert limits.film_bytes(dataclasses.replace(w, gif_size_px=(640, 480))) == 4 * base

@@ -20,11 +20,18 @@ from biped_cli.cli.options import (
     opt,
 )
 from biped_cli.config import resolve
+from biped_cli.config.limits import MAX_BALL_M
+from biped_cli.config.walk import WalkConfig
 
+_W = WalkConfig()
 WalkBall = Annotated[
     tuple[float, float],
     typer.Option(metavar="X Y", callback=finite, help="True ball centre on the ground, world "
-                 "metres (the robot stands at the origin facing +x) [required]."),
+                 "metres (the robot stands at the origin facing +x). The guided walk "
+                 f"(thesis10) sets out for a ball {_W.min_range_m:g}-{_W.max_range_m:g} m "
+                 f"ahead and at most {_W.max_lateral_m:g} m aside (walk.min_range_m, "
+                 "max_range_m, max_lateral_m); biped12 turns to a ball it sees, searching "
+                 f"when it is out of view. Beyond {MAX_BALL_M:g} m: refused outright."),
 ]
 
 
@@ -45,7 +52,7 @@ def walk(
         "biped12: push the torso with this horizontal impulse (N s) once, at a time and "
         "direction drawn from the seed (default: no push).", "N_S", min=0.0, max=50.0)] = None,
     trajectory: Annotated[str | None, opt(
-        "tables (strides from the learned tables) or gait (the continuous thesis gait, the "
+        "tables (the gait built from the learned tables) or gait (the continuous thesis gait, the "
         f"ablation) {from_config('walk.trajectory')}.", "KIND")] = None,
     kick: Annotated[bool | None, typer.Option(
         "--kick/--no-kick", help="After a reached stop, step the trailing leg through into "
@@ -56,7 +63,7 @@ def walk(
     """Walk to the ball it sees on the learned tables, and stop.
 
     See the ball with the torso camera, reuse or learn the tables of that scenario, walk to it
-    on the strides built from them (re-localizing it at every touchdown) and stop in front of
+    on the gait built from them (re-localizing it at every touchdown) and stop in front of
     it (thesis 8.1 step 8). Exit codes: 0 reached, 20 fell, 21 ball lost, 22 unreachable,
     23 missed (stopped outside the band, or the ball was pushed).
     """
@@ -75,7 +82,7 @@ def walk(
         heading = ("" if "heading_error_deg" not in info else
                    f", heading error {info['heading_error_deg']:+.1f} deg")
         out.print(
-            f"{info['outcome']}: {info['strides']} strides, {info['distance_walked_m']:.2f} m "
+            f"{info['outcome']}: {info['steps']} steps, {info['distance_walked_m']:.2f} m "
             f"walked, stop gap {info['stop_gap_m']:.3f} m{heading}, falls {info['falls']} "
             f"(guide {info['guide']}, trajectory {info['trajectory']}); walk "
             f"{t['walk_s']:.2f} s wall for {t['simulated_s']:.1f} s simulated"

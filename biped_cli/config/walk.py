@@ -113,10 +113,14 @@ class WalkConfig:
                                           "leading toe stops this far from its surface (m)",
                                           "our choice (thesis 8.1 step 8: stop at the ball)",
                                           lo=0, hi=5)
-    max_range_m: float = _f(3.5, "farthest ball (centre, m ahead) a walk sets out for",
+    max_range_m: float = _f(3.3, "farthest ball (centre, m ahead) the guided walk sets out "
+                            "for: at 3.4 m the camera no longer finds it",
+                            "measured: 3.35 m reached, 3.4 m no ball found (docs/walk.md)",
                             lo=0, hi=50, **OPEN)
-    min_range_m: float = _f(0.5, "nearest ball (centre, m ahead): nearer is inside the stop "
-                            "band already or the robot", lo=0, hi=50, **OPEN)
+    min_range_m: float = _f(0.7, "nearest ball (centre, m ahead) the guided walk sets out for: "
+                            "nearer, the first step reaches it",
+                            "measured: 0.6 m pushed the ball, 0.65 m stopped 0.26 m short "
+                            "(docs/walk.md)", lo=0, hi=50, **OPEN)
     max_lateral_m: float = _f(0.15, "largest sideways ball offset (m): the guided walk is "
                               "straight", lo=0, hi=5)
     fall_min_torso_z_m: float = _f(0.6, "fall test: torso origin below this (m; 0.96 standing)",
@@ -144,10 +148,11 @@ class WalkConfig:
                                "surface (m)", lo=0, hi=1, **OPEN)
     kick_roll_max_s: float = _f(4.0, "after the kick, watch the ball roll at most this long (s)",
                                 lo=0, hi=MAX_PHASE_S, **OPEN)
-    gif_fps: float = _f(3.0, "frames per simulated second in walk.gif (0: no GIF)",
+    gif_fps: float = _f(8.0, "frames per simulated second in walk.gif, played at that rate "
+                        "(0: no GIF)", "our choice: a rate a person can follow",
                         lo=0, hi=MAX_GIF_FPS)
-    gif_size_px: tuple[int, int] = _f((240, 180), "size of each walk.gif panel (px)",
-                                      lo=16, hi=MAX_GIF_PX)
+    gif_size_px: tuple[int, int] = _f((320, 240), "size of each of walk.gif's two panels (px)",
+                                      "our choice: the film 640 px wide", lo=16, hi=MAX_GIF_PX)
 
     stop_aim_tables_m: float = _f(
         0.16, "tables trajectory: the gap (m) the stop decision aims for, the band's middle less "

@@ -4,7 +4,7 @@
    its rounded position is the scenario key of the lookup store (9.3.1).
 2. Decide: reuse the stored segment tables of that scenario (execution phase), or learn
    the missing ones first (learning phase) (9.4.3; ``locomotion.trajectory``).
-3. Walk with the strides built from the tables (or, ``--trajectory gait``, the continuous
+3. Walk with the gait built from the tables (or, ``--trajectory gait``, the continuous
    thesis gait: the ablation), aiming at the ball where it was seen.
 4. Stop, and score the stop against the simulation's truth.
 
@@ -41,7 +41,7 @@ from biped_cli.locomotion.curves import Reference, gait_reference
 from biped_cli.locomotion.gait import THESIS_GAIT, scaled
 from biped_cli.locomotion.trajectory import obtain_tables, table_curves
 from biped_cli.locomotion.walking import walk
-from biped_cli.outputs.walk import write_walk_outputs
+from biped_cli.outputs.walk import TICK_CONVENTIONS, write_walk_outputs
 from biped_cli.sim.scene import ball_in_view
 
 
@@ -88,18 +88,39 @@ def _side(x: float) -> str:
     return "beside" if x == 0 else "behind"
 
 
-def _unreachable(config: Config, xy) -> str | None:
-    """Why the robot cannot set out for a ball seen at ``xy`` (world m), or None."""
+def _unreachable(config: Config, xy, what: str = "ball", ranges: bool = True) -> str | None:
+    """Why the guided walk cannot set out for a ball at ``xy`` (world m), or None: outside
+    the envelope it works in (walk.min_range_m .. max_range_m ahead, max_lateral_m aside).
+    The ball asked for is held to all of it; the ball as seen (``ranges`` False) only to
+    its side, so a sighting's few cm of error at the envelope's edge refuse nothing."""
     w, (x, y) = config.walk, xy
     if x <= 0:
-        return f"the ball is {_side(x)} the robot (x={x:.2f} m)"
+        return f"the {what} is {_side(x)} the robot (x={x:.2f} m)"
+    if not ranges:
+        return None
     if x > w.max_range_m:
-        return f"the ball is {x:.2f} m ahead, beyond walk.max_range_m = {w.max_range_m} m"
+        return (f"the {what} is too far: {x:.2f} m ahead is beyond walk.max_range_m = "
+                f"{w.max_range_m:g} m")
     if x < w.min_range_m:
-        return f"the ball is only {x:.2f} m ahead, nearer than walk.min_range_m"
+        return (f"the {what} is too near: {x:.2f} m is nearer than walk.min_range_m = "
+                f"{w.min_range_m:g} m")
     if abs(y) > w.max_lateral_m:
-        return f"the ball is {y:+.2f} m aside, beyond walk.max_lateral_m = {w.max_lateral_m} m"
+        return (f"the {what} is too far aside: {y:+.2f} m is beyond walk.max_lateral_m = "
+                f"{w.max_lateral_m:g} m")
     return None
+
+
+def aids(config: Config) -> list[str]:
+    """What the guided walk idealises, for run.json (docs/walk.md "What is idealised")."""
+    guide = ("the sagittal guide holds roll, yaw and sideways motion: it does all lateral "
+             "balancing" if config.walk.guide_mode == "sagittal" else "no guide")
+    ranging = {"camera": "ranging: the camera model (apparent size and ground ray)",
+               "depth": "ranging: the renderer's depth buffer, an idealised range sensor"}
+    return [guide, ranging.get(config.vision.ranging, f"ranging: {config.vision.ranging}"),
+            "IMU: the simulation's true torso pitch and pitch rate, no noise or bias",
+            "encoders: the simulation's exact joint angles",
+            "foot force sensors: the simulation's contact forces and contact positions (the "
+            "ZMP is their centre of pressure)"]
 
 
 def folder_name(config: Config, xy) -> str:
@@ -118,17 +139,20 @@ def reference(config: Config, store: Path) -> tuple[Reference, float, dict]:
     tables = obtain_tables(config, pattern, store)
     ref = Reference(pattern.period_s, table_curves(config, pattern, tables))
     story = {"phase": tables.phase, "learned": tables.learned, "reused": tables.reused,
-             "seconds": tables.seconds}
+             "seconds": tables.seconds, "count": len(tables.tables),
+             "hand_quantised": tables.hand_quantised}
     return ref, config.walk.odo_slip_tables_m, story
 
 
 def see(config: Config, req: WalkRequest, timings: dict) -> tuple[Config, dict]:
     """Step 1: the sighting (config keyed by its scenario) or the outcome that ends here."""
     t0 = time.perf_counter()
-    if not ball_in_view(config.vision, req.ball_xy):
-        x = req.ball_xy[0]
-        why = f"{_side(x)} the robot" if x <= 0 else "outside the camera's view"
-        return config, {"outcome": "unreachable", "reason": f"the ball is {why}"}
+    # the ball asked for, against the envelope first: its real cause, before the camera's
+    why = _unreachable(config, req.ball_xy)
+    if why is None and not ball_in_view(config.vision, req.ball_xy):
+        why = "the ball is outside the camera's view"
+    if why is not None:
+        return config, {"outcome": "unreachable", "reason": why}
     try:
         seen = sight(config, req.results, req.ball_xy)
     except NotFoundError:
@@ -140,7 +164,7 @@ def see(config: Config, req: WalkRequest, timings: dict) -> tuple[Config, dict]:
         return config, {"outcome": "ball_lost", "reason": "the ball could not be localized"}
     info = {"scenario": seen.scenario, "seen_ball_xy_m": [xyz[0], xyz[1]],
             "detection_folder": str(seen.folder)}
-    why = _unreachable(config, xyz[:2])
+    why = _unreachable(config, xyz[:2], "ball as seen", ranges=False)
     if why is not None:
         info.update(outcome="unreachable", reason=why)
     return with_scenario(config, seen.scenario), info
@@ -166,7 +190,8 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
     config, info = see(config, req, timings)
     w = config.walk
     info.update(robot=w.robot, push=None, guide=w.guide_mode, trajectory=w.trajectory,
-                ball_xy_m=list(xy), phase="none",
+                ball_xy_m=list(xy), phase="none", ranging=config.vision.ranging,
+                aids=aids(config),
                 stop_band_m=list(w.stop_band_m))
     if w.kick:  # asked for; tried only after a reached stop (then replaced by its record)
         info.update(kick=None, kick_roll_m=None, kick_fell=None)
@@ -188,7 +213,8 @@ def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
         result = walk(config, ref, xy, info["seen_ball_xy_m"][0], slip,
                       reference_bgr=load_reference(config.vision))
         timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
-        info.update(_walk_info(result), **metrics.summary(result, ref))
+        info.update(_walk_info(result), **metrics.summary(result, ref),
+                    ticks_csv=TICK_CONVENTIONS)
     with atomic_dir(folder) as tmp:
         t0 = time.perf_counter()
         label = {"guide": w.guide_mode, "trajectory": w.trajectory, "phase": info["phase"]}
@@ -208,8 +234,8 @@ def _walk_info(result) -> dict:
         "outcome": result.outcome, "fall_reason": result.fall_reason,
         "stop_gap_m": result.stop_gap_m, "falls": result.falls,
         # steps that landed: a walk that fell counts the steps before the fall
-        "strides": sum(not s.fell for s in result.strides),
-        "fell_in_stride": next((s.stride for s in result.strides if s.fell), None),
+        "steps": sum(not s.fell for s in result.strides),
+        "fell_in_step": next((s.stride for s in result.strides if s.fell), None),
         "distance_walked_m": result.distance_walked_m,
         "ball_moved_m": result.ball_moved_m, "ball_touched": result.ball_touched,
         "end_speed_mps": result.end_speed_mps,
@@ -237,12 +263,12 @@ def raise_for(outcome: WalkOutcome) -> None:
                             f"({info['kick']['fall_reason']}){where}")
     if info["outcome"] == "fell":
         raise WalkFellError(f"the robot fell ({info['fall_reason']}) after "
-                            f"{info['strides']} steps{where}")
+                            f"{info['steps']} steps{where}")
     if info["outcome"] == "missed" and info.get("reason"):
         raise MissedError(f"the robot missed the ball: {info['reason']}{where}")
     if info["outcome"] == "ball_lost":
         reason = info.get("reason") or (
-            f"the ball was lost from the camera's view after {info['strides']} strides; the "
+            f"the ball was lost from the camera's view after {info['steps']} steps; the "
             "robot stopped")
         raise BallLostError(f"{reason}{where}")
     if info["outcome"] == "unreachable":

@@ -253,20 +253,26 @@ class WalkController:
                 rate[f"{side}_{j}"] = 0.0 if vel is None else vel[side][k]
         self.w.drive(pos, rate)
 
+    def _ball_xy(self) -> tuple[float, float]:
+        """Simulation truth for the records: the ball's centre (m), nan without a ball."""
+        ball = self.w.ball_position()
+        return (float("nan"),) * 2 if ball is None else (float(ball[0]), float(ball[1]))
+
     def _record(self, t: float, s: dict) -> None:
         loads, rec = s["loads"], self.strides[-1]
-        zmp = loads.zmp_x()
+        zmp, margin = loads.zmp_x(), loads.zmp_margin()
         pitch_deg = math.degrees(s["pitch"])
         if self.stage == "walk" and zmp is not None:
-            rec.min_zmp_margin_m = min(rec.min_zmp_margin_m, loads.zmp_margin())
+            rec.min_zmp_margin_m = min(rec.min_zmp_margin_m, margin)
             rec.max_pitch_deg = max(rec.max_pitch_deg, abs(pitch_deg))
         cmd = {n: 0.0 for n in JOINT_NAMES}
         for side, trio in self.cmd.items():
             cmd.update({f"{side}_{j}": trio[k] for k, j in enumerate(PITCH_JOINTS)})
         self.rows.append(
             [t, self.phase, STAGES[self.stage], s["pos"][0], s["pos"][2], pitch_deg,
-             float("nan") if zmp is None else zmp, loads.force["left"], loads.force["right"],
-             float(self.contact["left"].loaded), float(self.contact["right"].loaded)]
+             float("nan") if zmp is None else zmp, margin, loads.force["left"],
+             loads.force["right"], float(self.contact["left"].loaded),
+             float(self.contact["right"].loaded), *self._ball_xy()]
             + [math.degrees(cmd[n]) for n in JOINT_NAMES]
             + [math.degrees(s["q"][n]) for n in JOINT_NAMES]
         )

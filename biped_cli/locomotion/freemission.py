@@ -266,16 +266,12 @@ class FreeMission:
     def _margin(self, feet, cop) -> float:
         """The CoP's distance inside the support polygon of the loaded soles (m, + inside)."""
         g = self.world.geometry
-        corners = []
-        for f in feet.values():
-            if f.force_n <= self.wc.touchdown_force_n / 4:
-                continue
-            for dx in (g.ankle_to_toe_m, -g.ankle_to_heel_m):
-                for dy in (-FOOT_HALF_WIDTH_M, FOOT_HALF_WIDTH_M):
-                    corners.append((f.ankle_m + f.rotation @ np.array([dx, dy, 0.0]))[:2])
-        if len(corners) < 3:
+        loaded = [(f.ankle_m, f.rotation) for f in feet.values()
+                  if f.force_n > self.wc.touchdown_force_n / 4]
+        if not loaded:
             return float("-inf")
-        hull = stability.convex_hull(np.array(corners))
+        hull = stability.sole_polygon(loaded, g.ankle_to_toe_m, g.ankle_to_heel_m,
+                                      FOOT_HALF_WIDTH_M)
         return float(stability.signed_distance(cop[:2], hull))
 
 

@@ -15,7 +15,8 @@ from biped_cli.sim.model import JOINT_NAMES
 STAGES = {"stand": 0, "walk": 1, "stop": 2, "still": 3, "kick": 4}
 TICK_FIELDS = (
     ("t_s", "phase_s", "stage", "torso_x_m", "torso_z_m", "torso_pitch_deg", "zmp_x_m",
-     "force_left_n", "force_right_n", "contact_left", "contact_right")
+     "zmp_margin_m", "force_left_n", "force_right_n", "contact_left", "contact_right",
+     "ball_x_m", "ball_y_m")
     + tuple(f"cmd_{n}_deg" for n in JOINT_NAMES)
     + tuple(f"q_{n}_deg" for n in JOINT_NAMES)
 )

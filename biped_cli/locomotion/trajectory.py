@@ -126,6 +126,13 @@ class Tables:
     reused: int
     seconds: float
 
+    @property
+    def hand_quantised(self) -> int:
+        """How many tables' chains visit every state of their segment in order: the chain a
+        hand would write down by quantising the segment to the grid, which no learning is
+        needed for."""
+        return sum(chain(t) == list(range(t.n_states)) for t in self.tables.values())
+
 
 def _own_table(store: LookupStore, key: Key, strides: int,
                seed: int) -> tuple[dict, LookupTable] | None:

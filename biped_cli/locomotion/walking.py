@@ -26,6 +26,9 @@ from biped_cli.locomotion.records import TICK_FIELDS, WalkResult
 from biped_cli.sim.walkworld import Motors, WalkWorld
 
 MOVED_M = 0.01  # a ball that moved more than this (m) before the stop was pushed
+# the film's view: 2 m away, behind the robot's right shoulder (50 deg round from its side), so the
+# legs part, the ball ahead is in view and the kick shows (from the side the far leg hides)
+FILM_VIEW = {"distance_m": 2.0, "azimuth_deg": -50.0, "ahead_m": 0.5}
 
 
 def motors(config: Config) -> Motors:
@@ -56,8 +59,10 @@ class Watch:
         if self.cfg.gif_fps > 0 and t >= self.next_frame_s:
             self.next_frame_s = t + 1.0 / self.cfg.gif_fps
             w, h = self.cfg.gif_size_px
-            last = self.eyes.looks[-1].frame if self.eyes and self.eyes.looks else None
-            self.film.append((t, self.world.render_side(w, h), last))
+            # the camera panel is live (it sees the first look, a push, the kick)
+            live = self.eyes.snapshot(w, h) if self.eyes is not None else None
+            self.film.append((t, self.world.render_side(w, h, **FILM_VIEW),
+                              live))
 
     def _look(self, t: float) -> None:
         ctl = self.ctl

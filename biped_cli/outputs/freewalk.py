@@ -146,7 +146,12 @@ def write_free_outputs(folder: Path, result: FreeWalkResult, label: dict, ball_x
                        radius_m: float, fps: float, band: tuple[float, float]) -> None:
     """All of a free walk's files into ``folder``."""
     film_label = {"guide": label["guide"], "trajectory": f"free walker ({label['robot']})"}
-    write_film(folder / WALK_GIF, result.film, film_label, fps)
+    gap = (f": stop gap {result.stop_gap_m:.3f} m (band {band[0]:g}-{band[1]:g} m), heading "
+           f"error {result.heading_error_deg:+.1f} deg" if np.isfinite(result.stop_gap_m)
+           else f": {result.reason}" if result.reason else "")
+    write_film(folder / WALK_GIF, result.film, film_label, fps,
+               f"{result.outcome.value} after {len(result.strides)} steps{gap}",
+               panels=("following camera", "torso camera (last look)"))
     write_workbook(folder / WALK_XLSX, result, label, ball_xy, band)
     write_ticks(folder / TICKS_CSV, result)
     plot_progress(folder / PLOTS[0], result, label, radius_m)

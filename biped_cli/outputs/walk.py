@@ -1,7 +1,8 @@
-"""A walk's files, rendered from its records: Walk.xlsx, ticks.csv and three plots.
+"""A walk's files, rendered from its records: Walk.xlsx, ticks.csv, three plots and the film.
 
 Every file names the guide (sagittal or none) and the trajectory (tables or gait) it was
-walked with.
+walked with. One term throughout: a *step* is one leg's swing from lift-off to touchdown (the
+thesis's *strides* are learning episodes, ``walk.table_strides``).
 """
 
 from __future__ import annotations
@@ -15,15 +16,30 @@ from biped_cli.atomic import write_text
 from biped_cli.locomotion.records import STAGES, TICK_FIELDS, WalkResult
 from biped_cli.outputs.sheets import add_sheet, workbook
 from biped_cli.outputs.walk_film import WALK_GIF, write_film
+from biped_cli.outputs.walk_plots import PLOTS, plot_footprints, plot_joints, plot_progress
 
 WALK_XLSX, TICKS_CSV = "Walk.xlsx", "ticks.csv"
-PLOTS = ("walk_progress.png", "walk_joints.png", "walk_footprints.png")
-STRIDE_HEADERS = (
-    "Stride", "Leg", "Start Time (s)", "End Time (s)", "Torso x (m)", "Step Length (m)",
+STEP_HEADERS = (
+    "Step", "Leg", "Start Time (s)", "End Time (s)", "Torso x (m)", "Step Length (m)",
     "Estimated Distance to Ball (m)", "True Distance to Ball (m)", "Ball Found",
-    "Min ZMP Margin (m)", "Max Torso Pitch (deg)", "Fell",
+    "Min ZMP Margin (m)", "Median ZMP Margin (m)", "Max |Torso Pitch| (deg)", "Fell",
 )  # fmt: skip
 RUN_HEADERS = ("Quantity", "Value")
+#: what ticks.csv's columns mean, for run.json (``ticks_csv``): units are in the names
+TICK_CONVENTIONS = {
+    "axes": "world frame: x ahead of the robot's start (the walk's direction), y to its left, "
+            "z up; the ankles start at x = 0",
+    "torso_pitch_deg": "+ leaning forward (the IMU's pitch); Walk.xlsx's Max |Torso Pitch| "
+                       "is its largest magnitude in a step",
+    "zmp_x_m": "centre of pressure of the foot contacts (x), simulation contact forces",
+    "zmp_margin_m": "fore-aft distance of the ZMP inside the support polygon of the soles in "
+                    "contact, their rectangles (+ inside; sagittal, the guide holds the rest)",
+    "ball_x_m, ball_y_m": "the ball's centre, simulation truth (a pushed or kicked ball moves)",
+    "stage": "stand, walk, stop, still, kick",
+    "cmd_*_deg, q_*_deg": "commanded and measured joint angles, URDF sign (+ about the axis)",
+    "contact_left, contact_right": "1 while the debounced foot force sensor says loaded",
+    "every": "every walk.tick_decimation-th physics step",
+}
 
 
 def _num(v: float) -> float | None:
@@ -42,20 +58,31 @@ def run_rows(result: WalkResult, label: dict, ball_xy=None,
         "kick_fell": result.kick["fell"]}
     run = {**label, **where, **band, "outcome": result.outcome,
            "stop_gap_m": _num(result.stop_gap_m), "ball_moved_m": _num(result.ball_moved_m),
-           "falls": result.falls, "strides": sum(not s.fell for s in result.strides), **kick}
+           "falls": result.falls, "steps": sum(not s.fell for s in result.strides), **kick}
     return [[k, v] for k, v in run.items()]
+
+
+def median_margin(result: WalkResult, step) -> float:
+    """The median ZMP margin (m) over a step's walking ticks; nan without any."""
+    t, margin = result.ticks.get("t_s"), result.ticks.get("zmp_margin_m")
+    if t is None or margin is None:
+        return float("nan")
+    during = ((t >= step.start_s) & (t <= step.end_s) & (result.ticks["stage"] == STAGES["walk"])
+              & np.isfinite(margin))
+    return float(np.median(margin[during])) if during.any() else float("nan")
 
 
 def write_workbook(path: Path, result: WalkResult, label: dict, ball_xy=None,
                    stop_band_m: tuple[float, float] | None = None) -> None:
-    """Walk.xlsx: sheet Strides (a row per stride) and sheet Run (``run_rows``), each with
+    """Walk.xlsx: sheet Steps (a row per step) and sheet Run (``run_rows``), each with
     its header row frozen and its columns sized to their content."""
-    strides = [[s.stride, s.leg, _num(s.start_s), _num(s.end_s), _num(s.torso_x_m),
-                _num(s.step_m), _num(s.est_distance_m), _num(s.true_distance_m),
-                bool(s.ball_found), _num(s.min_zmp_margin_m), _num(s.max_pitch_deg), bool(s.fell)]
-               for s in result.strides]
-    with workbook(path, 12 * len(strides)) as wb:
-        add_sheet(wb, "Strides", STRIDE_HEADERS, strides)
+    steps = [[s.stride, s.leg, _num(s.start_s), _num(s.end_s), _num(s.torso_x_m),
+              _num(s.step_m), _num(s.est_distance_m), _num(s.true_distance_m),
+              bool(s.ball_found), _num(s.min_zmp_margin_m), _num(median_margin(result, s)),
+              _num(s.max_pitch_deg), bool(s.fell)]
+             for s in result.strides]
+    with workbook(path, len(STEP_HEADERS) * len(steps)) as wb:
+        add_sheet(wb, "Steps", STEP_HEADERS, steps)
         add_sheet(wb, "Run", RUN_HEADERS, run_rows(result, label, ball_xy, stop_band_m))
 
 
@@ -72,95 +99,32 @@ def write_ticks(path: Path, result: WalkResult, label: dict, every: int) -> None
     write_text(path, "\n".join(lines) + "\n")
 
 
-def _title(label: dict, what: str) -> str:
-    return f"{what} (trajectory {label['trajectory']}, guide {label['guide']})"
-
-
-def plot_progress(path: Path, result: WalkResult, label: dict) -> None:
-    """Torso x (every step) and distance to the ball (estimated and true, per stride)."""
-    from matplotlib.figure import Figure
-
-    from biped_cli.outputs.plots import save_figure
-
-    fig = Figure(figsize=(7.5, 4.2))
-    ax = fig.add_subplot()
-    ax.plot(result.ticks["t_s"], result.ticks["torso_x_m"], label="torso x (m)")
-    ends = [s.end_s for s in result.strides]
-    ax.plot(ends, [s.true_distance_m for s in result.strides], "o-", label="true distance (m)")
-    ax.plot(ends, [s.est_distance_m for s in result.strides], "x--",
-            label="estimated distance (m)")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("m")
-    ax.set_title(_title(label, "Walk to the ball"))
-    ax.legend()
-    save_figure(fig, path)
-
-
-def plot_joints(path: Path, result: WalkResult, label: dict) -> None:
-    """Commanded vs measured angle of each pitch joint of both legs."""
-    from matplotlib.figure import Figure
-
-    from biped_cli.outputs.plots import save_figure
-
-    fig = Figure(figsize=(10, 7))
-    t = result.ticks["t_s"]
-    names = [f"{s}_{j}" for s in ("left", "right") for j in ("hip_pitch", "knee_pitch",
-                                                            "ankle_pitch")]
-    for k, name in enumerate(names):
-        ax = fig.add_subplot(2, 3, k + 1)
-        ax.plot(t, result.ticks[f"cmd_{name}_deg"], label="commanded")
-        ax.plot(t, result.ticks[f"q_{name}_deg"], label="measured", alpha=0.8)
-        ax.set_title(name, fontsize=9)
-        ax.set_xlabel("time (s)", fontsize=8)
-        if k == 0:
-            ax.set_ylabel("deg")
-            ax.legend(fontsize=7)
-    fig.suptitle(_title(label, "Joint angles"))
-    save_figure(fig, path)
-
-
-def plot_footprints(path: Path, result: WalkResult, label: dict, ball_xy, radius_m: float,
-                    foot_m: tuple[float, float]) -> None:
-    """Top view: where each foot landed (sole outlines) and the ball."""
-    from matplotlib.figure import Figure
-
-    from biped_cli.outputs.plots import save_figure
-
-    fig = Figure(figsize=(7.5, 3.5))
-    ax = fig.add_subplot()
-    ahead, behind = foot_m
-    for s in result.strides:
-        x, y = s.foot_xy_m
-        if np.isfinite(x):
-            colour = "tab:blue" if s.leg == "left" else "tab:orange"
-            ax.add_patch(_rect(x - behind, y - 0.045, ahead + behind, 0.09, colour))
-    if ball_xy is not None:
-        from matplotlib.patches import Circle
-
-        ax.add_patch(Circle(ball_xy, radius_m, color="tab:green", alpha=0.6))
-    ax.set_aspect("equal")
-    ax.autoscale_view()
-    ax.set_xlim(-0.3, (ball_xy[0] + 0.3) if ball_xy is not None else 3.0)
-    ax.set_ylim(-0.4, 0.4)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    ax.set_title(_title(label, "Footprints (blue left, orange right) and the ball"))
-    save_figure(fig, path)
-
-
-def _rect(x, y, w, h, colour):
-    from matplotlib.patches import Rectangle
-
-    return Rectangle((x, y), w, h, fill=False, edgecolor=colour)
+def ending(result: WalkResult, stop_band_m=None) -> str:
+    """What the film's last frame says: the outcome, the gap against the band, the kick."""
+    steps = sum(not s.fell for s in result.strides)
+    head = f"{result.outcome} after {steps} steps"
+    if result.fall_reason:
+        head += f": {result.fall_reason}"
+    elif math.isfinite(result.stop_gap_m):
+        band = "" if stop_band_m is None else f" (band {stop_band_m[0]:g}-{stop_band_m[1]:g} m)"
+        head += f": stop gap {result.stop_gap_m:.3f} m{band}, leading toe to ball surface"
+        if result.ball_moved_m > 0.01:
+            head += f"; the ball was pushed {result.ball_moved_m:.2f} m"
+    if result.kick is None:
+        return head
+    k = result.kick
+    kick = ("kick: fell" if k["fell"] else "kick: the foot missed the ball" if not k["touched"]
+            else f"kick: the {k['leg']} foot sent the ball {k['roll_m']:.2f} m")
+    return f"{head}\n{kick}"
 
 
 def write_walk_outputs(folder: Path, result: WalkResult, label: dict, ball_xy, radius_m: float,
                        foot_m: tuple[float, float], every: int, fps: float = 5.0,
                        stop_band_m: tuple[float, float] | None = None) -> None:
     """All of a walk's files into ``folder`` (matplotlib is imported here, for the plots)."""
-    write_film(folder / WALK_GIF, result.film, label, fps)
+    write_film(folder / WALK_GIF, result.film, label, fps, ending(result, stop_band_m))
     write_workbook(folder / WALK_XLSX, result, label, ball_xy, stop_band_m)
     write_ticks(folder / TICKS_CSV, result, label, every)
-    plot_progress(folder / PLOTS[0], result, label)
+    plot_progress(folder / PLOTS[0], result, label, stop_band_m)
     plot_joints(folder / PLOTS[1], result, label)
     plot_footprints(folder / PLOTS[2], result, label, ball_xy, radius_m, foot_m)

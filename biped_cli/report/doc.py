@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import base64
 import html
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -85,10 +86,14 @@ code { background: #f4f4f4; padding: 0 0.2em; }
 """
 
 
+_LINK = re.compile(r"\[([^\]]+)\]\(([^)\s]+)\)")
+
+
 def _inline(text: str) -> str:
-    """Escape text; `backticks` become <code>."""
-    parts = html.escape(text).split("`")
-    return "".join(f"<code>{p}</code>" if i % 2 else p for i, p in enumerate(parts))
+    """Escape text; `backticks` become <code>, Markdown [links](path) become <a>."""
+    parts = html.escape(text, quote=True).split("`")
+    return "".join(f"<code>{p}</code>" if i % 2 else _LINK.sub(r'<a href="\2">\1</a>', p)
+                   for i, p in enumerate(parts))
 
 
 def to_html(blocks: list[Block], title: str, root: Path) -> str:

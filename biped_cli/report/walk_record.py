@@ -79,8 +79,8 @@ def _head(info: dict) -> str | None:
     xy = _pair(info.get("ball_xy_m"))
     if xy is None or math.hypot(*xy) > MAX_BALL_M:
         return f"'ball_xy_m' is not two numbers within {MAX_BALL_M:g} m"
-    if not _whole(info.get("strides", 0), 0, 1_000_000):
-        return "'strides' is not a whole number >= 0"
+    if not _whole(info.get("steps", 0), 0, 1_000_000):
+        return "'steps' is not a whole number >= 0"
     return None
 
 
@@ -116,6 +116,6 @@ def _consistent(info: dict) -> str | None:
 def problem(info: dict) -> str | None:
     """What is wrong with a walk's run.json for the report, None when it is usable."""
     why = _head(info)
-    if why is not None or not (info.get("strides") or info["outcome"] in ("reached", "missed")):
+    if why is not None or not (info.get("steps") or info["outcome"] in ("reached", "missed")):
         return why  # a walk that never walked is only counted
     return _walked(info) or _consistent(info)

@@ -301,13 +301,16 @@ class Simulator:
         return np.array(state[4]), m[:, 0], m[:, 2]
 
     def render_side(self, width: int, height: int, distance_m: float = 2.6,
-                    ahead_m: float = 0.4) -> np.ndarray:
+                    ahead_m: float = 0.4, azimuth_deg: float = 0.0) -> np.ndarray:
         """An RGB frame (H, W, 3) of the robot from its right side, looking at a point
-        ``ahead_m`` in front of its torso (walking to the right), from ``distance_m`` away."""
+        ``ahead_m`` in front of its torso (walking to the right), from ``distance_m`` away;
+        ``azimuth_deg`` turns the camera that far round toward the robot's front."""
         p = self._p
         x = float(p.getBasePositionAndOrientation(self._robot)[0][0])
         target = [x + ahead_m, 0.0, 0.55]
-        view = p.computeViewMatrix([target[0], -distance_m, 0.75], target, [0, 0, 1])
+        a = math.radians(azimuth_deg)
+        eye = [target[0] + distance_m * math.sin(a), -distance_m * math.cos(a), 0.75]
+        view = p.computeViewMatrix(eye, target, [0, 0, 1])
         proj = p.computeProjectionMatrixFOV(50.0, width / height, 0.05, 20.0)
         rgba = p.getCameraImage(width, height, viewMatrix=view, projectionMatrix=proj,
                                 renderer=p.ER_TINY_RENDERER, shadow=0)[2]

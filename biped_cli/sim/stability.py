@@ -52,6 +52,17 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
     return np.array(lower[:-1] + upper[:-1])
 
 
+def sole_polygon(soles: Sequence[tuple[np.ndarray, np.ndarray]], toe_m: float, heel_m: float,
+                 half_width_m: float, below_m: float = 0.0) -> np.ndarray:
+    """The support polygon of the soles in contact: the convex hull (x, y) of each sole's
+    rectangle, ``toe_m`` ahead of and ``heel_m`` behind its ankle, ``half_width_m`` to each
+    side and ``below_m`` under it, for each sole given as (ankle position, 3x3 rotation)."""
+    corners = [np.asarray(ankle, float) + np.asarray(rot, float) @ np.array([dx, dy, -below_m])
+               for ankle, rot in soles for dx in (toe_m, -heel_m)
+               for dy in (-half_width_m, half_width_m)]
+    return convex_hull(np.array(corners)[:, :2]) if corners else np.zeros((0, 2))
+
+
 def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
     ab = b - a
     denom = float(ab @ ab)

@@ -10,11 +10,12 @@ A walk is one continuous motion: nothing here saves or restores a state.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from biped_cli.config.physics import PhysicsConfig
+from biped_cli.sim import stability
 from biped_cli.sim.client import pybullet
 from biped_cli.sim.model import SIDES
 from biped_cli.sim.simulator import Simulator
@@ -39,17 +40,20 @@ class LegGeometry:
     ankle_to_toe_m: float
     ankle_to_heel_m: float
     foot_height_m: float
+    half_width_m: float = 0.045
 
 
 @dataclass
 class FootLoads:
     """One ground-contact query: normal force (N) and force-weighted x moment per foot, the
-    x of each foot's contact points, and the first other link touching the ground."""
+    x of each foot's contact points, the first other link touching the ground, and the
+    support polygon of the soles in contact (their rectangles, ``stability.sole_polygon``)."""
 
     force: dict[str, float]
     moment: dict[str, float]
     xs: dict[str, list[float]]
     other_link: str | None
+    support: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
     def zmp_x(self) -> float | None:
         """Centre of pressure x (m) of the foot contacts; None with no foot loaded."""
@@ -57,11 +61,12 @@ class FootLoads:
         return (self.moment["left"] + self.moment["right"]) / total if total > 0 else None
 
     def zmp_margin(self) -> float:
-        """Fore-aft distance (m) of the ZMP inside the contacts' x extent (+ inside)."""
-        zmp, pts = self.zmp_x(), self.xs["left"] + self.xs["right"]
-        if zmp is None or not pts:
+        """Fore-aft distance (m) of the ZMP inside the support polygon of the soles in
+        contact (+ inside): sagittal, because the guide holds the frontal plane."""
+        zmp = self.zmp_x()
+        if zmp is None or len(self.support) == 0:
             return float("-inf")
-        return min(zmp - min(pts), max(pts) - zmp)
+        return stability.sagittal_margin((zmp, 0.0), self.support)
 
     def sole_centre_x(self, side: str) -> float | None:
         """Mid x (m) of one foot's contact points, or None without any."""
@@ -102,20 +107,37 @@ class WalkWorld(Simulator):
         ahead = self._centre_offset_x("left")
         return LegGeometry(
             float(np.linalg.norm(hip - knee)), float(np.linalg.norm(knee - ankle)),
-            ahead + box[0] / 2, box[0] / 2 - ahead, float(box[2]),
+            ahead + box[0] / 2, box[0] / 2 - ahead, float(box[2]), float(box[1]) / 2,
         )
 
     def add_ball(self, x_m: float, y_m: float, radius_m: float, mass_kg: float) -> None:
         """A solid sphere resting on the ground with its centre above (x, y)."""
         p = self._p
+        from biped_cli.sim import scene_assets  # OpenCV: only when a ball is placed
+
         shape = p.createCollisionShape(p.GEOM_SPHERE, radius=radius_m)
+        paths = scene_assets.ensure_assets()
+        self._dress(paths[scene_assets.GROUND_TEXTURE])
+        look = p.createVisualShape(p.GEOM_MESH, meshScale=[radius_m] * 3, rgbaColor=(1, 1, 1, 1),
+                                   fileName=str(paths[scene_assets.BALL_MESH]))
         self._ball = p.createMultiBody(
-            baseMass=mass_kg, baseCollisionShapeIndex=shape, basePosition=[x_m, y_m, radius_m]
+            baseMass=mass_kg, baseCollisionShapeIndex=shape, baseVisualShapeIndex=look,
+            basePosition=[x_m, y_m, radius_m]
         )
+        p.changeVisualShape(self._ball, -1, textureUniqueId=p.loadTexture(
+            str(paths[scene_assets.BALL_TEXTURE])))
         p.changeDynamics(
             self._ball, -1, lateralFriction=self.physics.lateral_friction,
             rollingFriction=0.001, localInertiaDiagonal=[0.4 * mass_kg * radius_m**2] * 3,
         )
+
+    def _dress(self, grass) -> None:
+        """Give the ground the camera scene's grass (``sim.scene``: one tile per 2 m, as the
+        plane's own texture coordinates repeat), so the side view and the torso camera show
+        one world."""
+        texture = self._p.loadTexture(str(grass))
+        self._p.changeVisualShape(self._plane, -1, rgbaColor=(1, 1, 1, 1),
+                                  textureUniqueId=texture)
 
     def drive(self, angles_rad: dict[str, float], rates_rad_s: dict[str, float] | None = None):
         """Position control towards ``angles_rad`` with velocity feed-forward, within the
@@ -161,7 +183,23 @@ class WalkWorld(Simulator):
             force[side] += c[9]
             moment[side] += c[9] * c[6][0]
             xs[side].append(c[6][0])
-        return FootLoads(force, moment, xs, other)
+        return FootLoads(force, moment, xs, other, self._support([s for s in SIDES if xs[s]]))
+
+    def _support(self, sides: list[str]) -> np.ndarray:
+        """The support polygon (world x, y) of these feet's soles, where they were when the
+        contacts were found: PyBullet finds them before a step's integration, so each sole
+        is moved back along its velocity by one time step (a landing foot moves ~5 mm)."""
+        p, g, dt, soles = self._p, self.geometry, self.physics.time_step_s, []
+        for side in sides:
+            st = p.getLinkState(self._robot, self._foot[side], computeLinkVelocity=1,
+                                computeForwardKinematics=1)
+            rot = np.reshape(p.getMatrixFromQuaternion(st[5]), (3, 3))
+            back = -dt * np.array(st[7])  # the rotation over one step, undone (small angle)
+            undo = np.array([[0.0, -back[2], back[1]], [back[2], 0.0, -back[0]],
+                             [-back[1], back[0], 0.0]])
+            soles.append((np.array(st[4]) - dt * np.array(st[6]), rot + undo @ rot))
+        return stability.sole_polygon(soles, g.ankle_to_toe_m, g.ankle_to_heel_m,
+                                      g.half_width_m, g.foot_height_m)
 
     def ankle_x(self, side: str) -> float:
         """True x (m) of a foot's ankle (simulator truth: scoring and records)."""
@@ -193,15 +231,3 @@ class WalkWorld(Simulator):
     def torso_speed(self) -> float:
         """Magnitude of the torso's linear velocity (m/s)."""
         return float(np.linalg.norm(self._p.getBaseVelocity(self._robot)[0]))
-
-    def render_side(self, width: int, height: int, distance_m: float = 2.6) -> np.ndarray:
-        """An RGB frame (H, W, 3) of the robot from its right side (walking to the right),
-        following its torso."""
-        p = self._p
-        x = float(p.getBasePositionAndOrientation(self._robot)[0][0])
-        target = [x + 0.4, 0.0, 0.55]
-        view = p.computeViewMatrix([target[0], -distance_m, 0.75], target, [0, 0, 1])
-        proj = p.computeProjectionMatrixFOV(50.0, width / height, 0.05, 20.0)
-        rgba = p.getCameraImage(width, height, viewMatrix=view, projectionMatrix=proj,
-                                renderer=p.ER_TINY_RENDERER, shadow=0)[2]
-        return np.asarray(rgba, np.uint8).reshape(height, width, 4)[..., :3].copy()
