@@ -58,10 +58,14 @@ def grid(kind: str, radius: float, offset: float, seed: int, env) -> list[tuple[
     return sorted(out)
 
 
-def margins(ticks: dict) -> tuple[float, float]:
-    """The median ZMP margin (m) over the walking ticks."""
+EDGE_M = 0.002  # a ZMP this close to the soles' polygon edge: the foot is rolling on an edge
+
+
+def margins(ticks: dict) -> float:
+    """The share of walking ticks whose ZMP is within EDGE_M of the edge of the support
+    polygon of the soles in contact (or outside it)."""
     walking = (ticks["stage"] == 1) & np.isfinite(ticks["zmp_margin_m"])
-    return float(np.median(ticks["zmp_margin_m"][walking])) if walking.any() else math.nan
+    return float(np.mean(ticks["zmp_margin_m"][walking] < EDGE_M)) if walking.any() else math.nan
 
 
 def one(cfg, mode: str, xy, store: Path, out: Path) -> dict:
@@ -95,8 +99,8 @@ def run_set(cfg, mode: str, positions, title: str) -> None:
     tmp = Path(tempfile.mkdtemp())
     lo, hi = cfg.walk.stop_band_m
     print(f"\n### {title}\n")
-    print("| ball x (m) | y (m) | outcome | gap (m) | in band | steps | touched | median ZMP "
-          "margin (m) | wall (s) |")
+    print("| ball x (m) | y (m) | outcome | gap (m) | in band | steps | touched | ZMP on an "
+          "edge (% of walking) | wall (s) |")
     print("|---|---|---|---|---|---|---|---|---|")
     rows = []
     for x, y in positions:
@@ -105,13 +109,14 @@ def run_set(cfg, mode: str, positions, title: str) -> None:
         rows.append(r)
         print(f"| {x:.2f} | {y:+.2f} | {r['outcome']} | {r['gap']:.3f} | "
               f"{'yes' if r['band'] else 'NO'} | {r['steps']} | "
-              f"{'YES' if r['touched'] else 'no'} | {r['margin']:.4f} | {r['wall']:.1f} |")
+              f"{'YES' if r['touched'] else 'no'} | {100 * r['margin']:.0f} | {r['wall']:.1f} |")
     g = np.array([r["gap"] for r in rows if r["band"]])
     stats = (f"gap mean {g.mean():.3f} sd {g.std():.3f} min {g.min():.3f} max {g.max():.3f}"
              if g.size else "no gap in the band")
     print(f"\nreached in band {len(g)}/{len(rows)}, falls {sum(r['falls'] for r in rows)}, "
           f"ball touched {sum(r['touched'] for r in rows)}; {stats} (of those in band); "
-          f"median ZMP margin while walking {np.nanmedian([r['margin'] for r in rows]):.4f} m")
+          f"ZMP within {1000 * EDGE_M:g} mm of the soles' polygon edge in a median "
+          f"{100 * np.nanmedian([r['margin'] for r in rows]):.0f} % of the walking time")
 
 
 def main() -> None:

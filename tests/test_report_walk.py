@@ -54,7 +54,7 @@ def test_every_verdict_says_what_it_holds_on(tmp_path):
     verdicts = next(b for b in blocks if isinstance(b, Table) and b.header[0] == "thesis claim")
     cells = [row[2] for row in verdicts.rows]
     assert all(c.startswith("holds; ") for c in cells), cells
-    assert "quantised gait: in 3 of 3 walks (seeds 0)" in cells[0]
+    assert "quantised gait: in 3 of 3 walks (seed 0)" in cells[0]
     assert "same as quantising the gait by hand" in cells[0]
     assert all("sagittal guide does all lateral balancing" in c for c in cells[:2])
     assert "ranged by the camera model" in cells[2]
