@@ -49,7 +49,7 @@ def result_info(result: FreeWalkResult) -> dict:
         "fall_reason": result.reason if result.falls else None,
         "stop_gap_m": result.stop_gap_m, "heading_error_deg": result.heading_error_deg,
         "falls": result.falls, "steps": steps,
-        "fell_in_stride": next((s.stride for s in result.strides if s.fell), None),
+        "fell_in_step": next((s.stride for s in result.strides if s.fell), None),
         "distance_walked_m": result.distance_walked_m, "ball_moved_m": result.ball_moved_m,
         "ball_touched": result.ball_touched,
         "speed_mps": result.distance_walked_m / walking,
