@@ -138,8 +138,9 @@ def _quantised(tables: list[dict]) -> str:
     every = sum(s["hand_quantised"] == s.get("count") for s in stories)
     count = max(s.get("count", 0) for s in stories)
     return (f"on a quantised gait: in {every} of {len(stories)} walks "
-            f"(seed{'s' if len(seeds) > 1 else ''} {', '.join(map(str, seeds))}) every one of the {count} tables' chains visits "
-            "each grid state of its segment in order, the same as quantising the gait by hand")
+            f"(seed{'s' if len(seeds) > 1 else ''} {', '.join(map(str, seeds))}) every one "
+            f"of the {count} tables' chains visits each grid state of its segment in order, "
+            "the same as quantising the gait by hand")
 
 
 def _ranged(walks: list[dict]) -> str:
