@@ -72,7 +72,15 @@ def test_walk_reaches_the_ball_and_writes_its_folder(cli, tmp_path):
         assert (folder / name).is_file()
     assert (folder / "command.txt").read_text().startswith("biped walk --ball 1.1 0")
     with Image.open(folder / "walk.gif") as gif:
-        assert gif.n_frames > 10 and gif.size[0] > gif.size[1]
+        assert gif.n_frames > 10 and gif.size[0] >= 640 and gif.size[0] > gif.size[1]
+    # the ball per tick (truth), the conventions and the aids stated in run.json (issue 20)
+    import pandas as pd
+
+    ticks = pd.read_csv(folder / "ticks.csv")
+    assert ticks["ball_x_m"].iloc[0] == pytest.approx(1.1, abs=1e-3)
+    assert "+ leaning forward" in info["ticks_csv"]["torso_pitch_deg"]
+    assert any("sagittal guide" in a for a in info["aids"]) and info["ranging"] == "camera"
+    assert info["tables"]["hand_quantised"] == info["tables"]["count"] == 28
     # re-localized from the live camera at every touchdown while the ball is in view, with the
     # robot's own (odometry) camera pose: close to the truth, not equal to it
     looks = info["looks"]
