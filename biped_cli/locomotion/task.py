@@ -148,17 +148,23 @@ class ThesisWalk:
 
     def _record(self, t: float, r: Readings, pos) -> None:
         ctl, loads, rec = self.ctl, r.loads, self.strides[-1]
-        zmp = loads.zmp_x()
+        zmp, margin = loads.zmp_x(), loads.zmp_margin()
         pitch_deg = math.degrees(r.pitch)
         if ctl.stage == "walk" and zmp is not None:
-            rec.min_zmp_margin_m = min(rec.min_zmp_margin_m, loads.zmp_margin())
+            rec.min_zmp_margin_m = min(rec.min_zmp_margin_m, margin)
             rec.max_pitch_deg = max(rec.max_pitch_deg, abs(pitch_deg))
         cmd, q = self._cmd, r.q
         self.rows.append(  # angles in rad here, in degrees when the ticks are read (``ticks``)
             [t, ctl.phase, STAGES[ctl.stage], pos[0], pos[2], r.pitch,
-             float("nan") if zmp is None else zmp, loads.force["left"], loads.force["right"],
-             float(ctl.contact["left"].loaded), float(ctl.contact["right"].loaded)]
+             float("nan") if zmp is None else zmp, margin, loads.force["left"],
+             loads.force["right"], float(ctl.contact["left"].loaded),
+             float(ctl.contact["right"].loaded), *self._ball_xy()]
             + [cmd[n] for n in JOINT_NAMES] + [q[n] for n in JOINT_NAMES])
+
+    def _ball_xy(self) -> tuple[float, float]:
+        """Simulation truth for the records: the ball's centre (m), nan without a ball."""
+        ball = self.world.ball_position()
+        return (float("nan"),) * 2 if ball is None else (float(ball[0]), float(ball[1]))
 
     def score(self, lost: bool, looks: list, film: list, t0: float) -> WalkResult:
         """The walk's result from the world's truth and the records (``lost``: the eyes lost
