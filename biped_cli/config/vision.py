@@ -30,6 +30,7 @@ MATCH_MODES = ("ratio", "threshold")
 RANGINGS = ("camera", "depth")
 RANGING_CUES = ("both", "size", "ground")
 TRANSFORMS = ("affine", "similarity")
+OUTLINE_CUES = ("colour", "grey")
 
 
 def _f(default: Any, help: str, source: str = "our choice") -> Any:
@@ -76,6 +77,14 @@ class VisionConfig:
                         "warped reference and the scene inside the ball", "measured")
     reference_scales: tuple[float, ...] = _f((1.0, 0.6, 0.35), "reference pyramid: scales at "
                                              "which reference features are extracted", "measured")
+    view_tilt_deg: float = _f(35.0, "synthesised reference views: how far off the reference's "
+                              "line of sight (deg) they see the ball", "measured, "
+                              "docs/vision.md")
+    view_directions_deg: tuple[float, ...] = _f((18.0, 54.0), "synthesised reference views: "
+                                                "the image directions (deg) of their tilt; "
+                                                "empty: the reference alone", "measured")
+    view_scales: tuple[float, ...] = _f((1.0, 0.6, 0.35), "reference pyramid of each "
+                                        "synthesised view", "measured")
     region_target_px: int = _f(160, "candidate regions are resized so the object is this wide",
                                "measured")
     work_max_px: int = _f(640, "detection works on the frame scaled down so its longer side is "
@@ -92,6 +101,11 @@ class VisionConfig:
                               "measured")
     region_max_candidates: int = _f(4, "most high-contrast blob regions examined per frame, "
                                     "after the vote candidates", "measured")
+    contrast_peaks: int = _f(4, "most centre-surround contrast peaks (small balls on fine "
+                             "texture) examined per frame, after the contrast blobs",
+                             "measured, docs/vision.md")
+    contrast_peak_min: float = _f(15.0, "least contrast of a peak: grey-level std inside "
+                                  "minus around it", "measured")
     region_max_radius_px: float = _f(40.0, "candidates are described afresh, upscaled, only "
                                      "when the ball's radius is under this (work px); larger "
                                      "balls have points enough in the whole frame", "measured")
@@ -101,6 +115,10 @@ class VisionConfig:
     refine_outline: bool = _f(True, "refine the centre on the ball's round outline near the "
                               "matched position (the ball may show another side than the "
                               "reference)", "measured")
+    outline_cue: str = _f("colour", "what the outline refinement fits: colour (the ball's "
+                          "rim on a ball-vs-ground colour model learnt around the detection) "
+                          "or grey (grey-level edges); colour falls back to grey",
+                          "measured, docs/vision.md")
     trusted_ncc: float = _f(0.85, "the fitted centre is kept, not refined on the outline, when "
                             "the warped reference correlates at least this well (the scene "
                             "shows the reference's side)", "measured")
@@ -159,7 +177,8 @@ class VisionConfig:
         """Human-readable problems with these settings (empty when fine)."""
         problems = check_ranges("vision", self)
         choices = {"detector": DETECTORS, "match_mode": MATCH_MODES, "transform": TRANSFORMS,
-                   "ranging": RANGINGS, "ranging_cues": RANGING_CUES}
+                   "ranging": RANGINGS, "ranging_cues": RANGING_CUES,
+                   "outline_cue": OUTLINE_CUES}
         for name, allowed in choices.items():
             if getattr(self, name) not in allowed:
                 problems.append(f"vision.{name} is {getattr(self, name)!r}; use one of "

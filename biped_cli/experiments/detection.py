@@ -237,7 +237,8 @@ def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
 def _detection_dict(det: vision.Detection) -> dict:
     keep = ("detector", "n_reference_keypoints", "n_scene_keypoints", "n_matches", "n_inliers",
             "affine", "polygon_px", "bottom_left_px", "centre_px", "radius_px", "ncc",
-            "region_px", "search", "work_scale", "time_ms")
+            "region_px", "search", "work_scale", "time_ms", "view", "centre_source",
+            "radius_source")
     return {k: getattr(det, k) for k in keep}
 
 
@@ -278,9 +279,17 @@ def _write_outputs(out_dir, reference, reference_img, scene_img, det, scene_poin
         raise OutputError(f"cannot write into {out_dir}: {exc.strerror or exc}") from None
     with atomic_dir(out_dir) as tmp:
         (tmp / "scene.png").write_bytes(buf.tobytes())
-        drawing.draw_all(reference_img, scene_img, det, reference.keypoints, scene_points,
-                         tmp, f"reference points ({len(reference.scales)} scales)",
-                         summary["scene_keypoints_are"])
+        own = reference.view_of == 0 if reference.view_of is not None else slice(None)
+        what = f"reference points ({len(reference.scales)} scales"
+        if len(reference.views) > 1:
+            what += (f"; {len(reference.keypoints)} with the {len(reference.views) - 1} "
+                     "synthesised views")
+        view = None
+        if det is not None and det.view > 0:  # the matches are on the view that verified
+            vg, vm = reference.views[det.view]
+            view = np.where(vm > 0, vg, 128).astype(np.uint8)
+        drawing.draw_all(reference_img, scene_img, det, reference.keypoints[own], scene_points,
+                         tmp, what + ")", summary["scene_keypoints_are"], view)
         (tmp / "detection.json").write_text(json.dumps(summary, indent=2) + "\n",
                                             encoding="utf-8")
         _write_xlsx(tmp / "Detection.xlsx", summary)

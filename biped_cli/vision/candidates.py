@@ -23,6 +23,8 @@ from biped_cli.vision.reference import Reference
 
 _SIZE_BIN = np.log(1.5)  # log-radius bin width: radii within a factor 1.5 share a bin
 _CELL_PX = 8.0  # position grid of the vote (work-frame px)
+_PEAK_MIN_R = 6.0  # smallest radius (half-size px) the contrast peaks look for
+_PEAK_STRIDE = 2  # the contrast peaks are scored on every other half-size pixel
 _MARGIN_CELLS = 8  # the grid reaches this far past the frame: a cut ball's centre may be out
 
 
@@ -130,3 +132,55 @@ def contrast_blobs(gray: np.ndarray, cfg: VisionConfig) -> list[tuple[int, int, 
         boxes.append((area, (x0, y0, min(side, W - x0), min(side, H - y0))))
     boxes.sort(key=lambda b: -b[0])
     return [b for _, b in boxes[:cfg.region_max_candidates]]
+
+
+def contrast_peaks(gray: np.ndarray, cfg: VisionConfig) -> list[tuple[int, int, int, int]]:
+    """Small balls by centre-surround contrast over scales, strongest first, as square boxes.
+
+    A ball of white and black panels has a far larger grey-level spread than the same
+    area of grass, gravel or carpet around it, however fine or busy that texture is (the
+    contrast blobs' threshold is passed by the texture too). On the half-size frame, for
+    radii up to ``region_max_radius_px``: the standard deviation in a box of about the
+    ball's size minus that in the ring of boxes around it; the peaks over position and
+    radius, each suppressing its neighbourhood, are the candidates.
+    """
+    if cfg.contrast_peaks == 0:
+        return []
+    small = cv2.pyrDown(gray)
+    H, W = gray.shape
+    radii = np.geomspace(_PEAK_MIN_R, cfg.region_max_radius_px / 2.0, 5)
+    halves = [(max(1, int(round(0.7 * r))), max(2, int(round(1.4 * r)))) for r in radii]
+    pad = halves[-1][1] + 1
+    ssum, ssq = cv2.integral2(cv2.copyMakeBorder(small, pad, pad, pad, pad,
+                                                 cv2.BORDER_REFLECT), sdepth=cv2.CV_32S,
+                              sqdepth=cv2.CV_64F)
+    h, w = small.shape
+
+    def box(table, k):  # sums over the (2k+1)^2 boxes centred on every other pixel
+        lo, hi = pad - k, pad + k + 1
+        return (table[hi:hi + h:_PEAK_STRIDE, hi:hi + w:_PEAK_STRIDE]
+                - table[lo:lo + h:_PEAK_STRIDE, hi:hi + w:_PEAK_STRIDE]
+                - table[hi:hi + h:_PEAK_STRIDE, lo:lo + w:_PEAK_STRIDE]
+                + table[lo:lo + h:_PEAK_STRIDE, lo:lo + w:_PEAK_STRIDE])
+
+    maps = []
+    for ki, ko in halves:
+        a1, a2, b1, b2 = box(ssum, ki), box(ssq, ki), box(ssum, ko), box(ssq, ko)
+        ni, no = (2 * ki + 1) ** 2, (2 * ko + 1) ** 2 - (2 * ki + 1) ** 2
+        vi = a2 / ni - (a1 / ni) ** 2
+        vo = (b2 - a2) / no - ((b1 - a1) / no) ** 2
+        maps.append(np.sqrt(np.maximum(vi, 0)) - np.sqrt(np.maximum(vo, 0)))
+    score = np.stack(maps)
+    out = []
+    while len(out) < cfg.contrast_peaks:
+        k, iy, ix = np.unravel_index(np.argmax(score), score.shape)
+        if score[k, iy, ix] < cfg.contrast_peak_min:
+            break
+        r, rs = radii[k], radii[k] / _PEAK_STRIDE
+        score[:, max(0, int(iy - rs)):int(iy + rs + 1), max(0, int(ix - rs)):int(ix + rs + 1)] = -1
+        y, x = iy * _PEAK_STRIDE, ix * _PEAK_STRIDE
+        side = int(3.4 * r * 2) + 4  # work px: the half-size radius doubled; 1.7 radii of
+        # margin, since the peak's place and radius are coarse
+        x0, y0 = int(max(0, 2 * x - side / 2)), int(max(0, 2 * y - side / 2))
+        out.append((x0, y0, min(side, W - x0), min(side, H - y0)))
+    return out

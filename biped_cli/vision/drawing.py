@@ -130,11 +130,13 @@ def draw_detected(scene: np.ndarray, detection, path: Path) -> Path:
 
 def draw_all(reference: np.ndarray, scene: np.ndarray, detection,
              reference_keypoints: np.ndarray, scene_keypoints: np.ndarray, out_dir: Path,
-             reference_what: str = "reference points", scene_what: str = "scene points"
-             ) -> dict[str, Path]:
+             reference_what: str = "reference points", scene_what: str = "scene points",
+             matched_view: np.ndarray | None = None) -> dict[str, Path]:
     """Write every figure into out_dir; the match figures only when there is a detection.
 
-    The point figures show exactly the points given, titled with their count.
+    The point figures show exactly the points given, titled with their count. Fig 9.10
+    draws the matches from matched_view, the synthesised view of the reference that
+    verified, when it was not the reference itself.
     """
     out_dir = Path(out_dir)
     files = {
@@ -145,7 +147,8 @@ def draw_all(reference: np.ndarray, scene: np.ndarray, detection,
             scene, scene_keypoints, out_dir / "fig9_9_scene_points.png", "scene", scene_what),
     }
     if detection is not None:
-        files["matches"] = draw_matches(reference, scene, detection,
+        files["matches"] = draw_matches(reference if matched_view is None else matched_view,
+                                        scene, detection,
                                         out_dir / "fig9_10_matches.png")
         files["detected"] = draw_detected(scene, detection, out_dir / "fig9_11_detected.png")
     return files

@@ -33,7 +33,8 @@ import numpy as np
 
 from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError
-from biped_cli.vision.candidates import contrast_blobs, vote_candidates
+from biped_cli.vision.ballmask import refine_on_colour
+from biped_cli.vision.candidates import contrast_blobs, contrast_peaks, vote_candidates
 from biped_cli.vision.detectors import available_detectors, features, make_detector
 from biped_cli.vision.matching import match, search_region, verify
 from biped_cli.vision.reference import Reference, as_bgr, prepare_reference
@@ -68,6 +69,8 @@ class Detection:
     matches: np.ndarray  # (K, 2) int: reference index, scene index
     inliers: np.ndarray  # (K,) bool
     radius_source: str = "transform"  # "outline": measured on the outline (see detect)
+    view: int = 0  # which view of the reference verified (0: the reference itself)
+    centre_source: str = "transform"  # or "colour outline", "grey outline" (see _place)
 
 
 def work_image(scene_bgr: np.ndarray, cfg: VisionConfig) -> tuple[np.ndarray, float]:
@@ -130,7 +133,7 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
             if found is not None:
                 return found, box, "vote peak, region described afresh"
             tried.append(cand)
-    for box in contrast_blobs(gray, cfg) if blobs else ():
+    for box in (contrast_blobs(gray, cfg) + contrast_peaks(gray, cfg)) if blobs else ():
         x, y, bw, bh = box
         centre = np.array([x + bw / 2.0, y + bh / 2.0])
         if max(bw, bh) > small or any(
@@ -173,25 +176,8 @@ def detect(reference, scene_bgr: np.ndarray, cfg: VisionConfig) -> Detection | N
     # the scene, so the true radius lies between the transform's two scale factors.
     sv = np.linalg.svd(a[:, :2], compute_uv=False)
     radius = float(np.sqrt(sv[0] * sv[1])) * ref.radius
-    # A warped reference that correlates this well shows the reference's side: its fitted
-    # centre is right, and an outline search could only be misled by round edges nearby.
-    if cfg.refine_outline and found["ncc"] < cfg.trusted_ncc:
-        inl = found["pairs"][found["inliers"]]
-        focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
-        spread = float(np.sqrt(sv[0] / sv[1]))
-        refined = refine_centre(gray, centre, radius, cfg.outline_search, focal,
-                                radius_range=(0.85 / spread, 1.15 * spread),
-                                inside_px=found["pts"][inl[:, 1], :2])
-        if refined is not None:
-            shift = np.subtract(refined[0], centre)
-            centre, radius, poly = centre + shift, refined[1], poly + shift
-    # The transform's scale is that of the matched panels, which perspective makes a few %
-    # off the outline's; ranging by size needs the outline's own across-radius.
-    focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
-    measured = outline_radius(gray, centre, radius, focal) if cfg.measure_outline else None
-    source = "transform"
-    if measured is not None and abs(measured / radius - 1.0) < cfg.outline_radius_tolerance:
-        radius, source = measured, "outline"
+    centre, radius, source, placed = _place(found, centre, radius, sv, gray, scene_bgr, f, cfg)
+    poly = poly + (centre - apply(ref.centre[None])[0])
     # Back to frame pixels.
     a, poly, centre, radius = a / f, poly / f, centre / f, radius / f
     pts = found["pts"].copy()
@@ -208,4 +194,42 @@ def detect(reference, scene_bgr: np.ndarray, cfg: VisionConfig) -> Detection | N
         radius_px=radius, ncc=found["ncc"], region_px=tuple(int(round(v / f)) for v in box),
         search=how, work_scale=f, time_ms=(time.perf_counter() - t0) * 1000.0,
         reference_keypoints=ref.keypoints, scene_keypoints=pts, matches=found["pairs"],
-        inliers=found["inliers"], radius_source=source)
+        inliers=found["inliers"], radius_source=source, view=found.get("view", 0),
+        centre_source=placed)
+
+
+def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
+           cfg: VisionConfig):
+    """The ball's centre and radius (work px) from its outline near the fitted ones, with
+    where each came from: (centre, radius, radius source, centre source)."""
+    placed = "transform"
+    # A warped reference that correlates this well shows the reference's side: its fitted
+    # centre is right, and an outline search could only be misled by round edges nearby. A
+    # synthesised view is never trusted so: it shows the ball from the nearest of a few
+    # directions only.
+    if cfg.refine_outline and (found["ncc"] < cfg.trusted_ncc or found.get("view", 0) > 0):
+        inl = found["pairs"][found["inliers"]]
+        focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
+        spread = float(np.sqrt(sv[0] / sv[1]))
+        rr, inside = (0.85 / spread, 1.15 * spread), found["pts"][inl[:, 1], :2]
+        refined = None
+        if cfg.outline_cue == "colour":
+            refined = refine_on_colour(as_bgr(scene_bgr, "scene"), f, centre, radius,
+                                       cfg.outline_search, rr, inside)
+            placed = "colour outline"
+        if refined is None:
+            refined = refine_centre(gray, centre, radius, cfg.outline_search, focal,
+                                    radius_range=rr, inside_px=inside)
+            placed = "grey outline"
+        if refined is None:
+            placed = "transform"
+        else:
+            centre, radius = np.asarray(refined[0]), refined[1]
+    # The transform's scale is that of the matched panels, which perspective makes a few %
+    # off the outline's; ranging by size needs the outline's own across-radius.
+    focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
+    measured = outline_radius(gray, centre, radius, focal) if cfg.measure_outline else None
+    source = "transform"
+    if measured is not None and abs(measured / radius - 1.0) < cfg.outline_radius_tolerance:
+        radius, source = measured, "outline"
+    return centre, radius, source, placed

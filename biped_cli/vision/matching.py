@@ -17,6 +17,9 @@ from biped_cli.vision.detectors import descriptor_scale, features, norm
 from biped_cli.vision.msac import fit_transform
 from biped_cli.vision.reference import Reference
 
+_VIEWS_FITTED = 2  # views tried per candidate, most matches first
+_VIEW_SHARE = 0.5  # ... and only those with at least this share of the most-matched's
+
 
 def match(ref: Reference, desc: np.ndarray, cfg: VisionConfig) -> np.ndarray:
     """Putative matches (K, 2) [reference index, scene index] by ratio or threshold test."""
@@ -36,11 +39,13 @@ def match(ref: Reference, desc: np.ndarray, cfg: VisionConfig) -> np.ndarray:
     return np.unique(np.c_[rows, idx[ok]], axis=0).reshape(-1, 2).astype(int)
 
 
-def ncc(ref: Reference, a: np.ndarray, gray: np.ndarray) -> float:
-    """Correlation between the reference warped by a and the image, inside the object."""
+def ncc(ref: Reference, a: np.ndarray, gray: np.ndarray, view: int = 0) -> float:
+    """Correlation between the reference (or its view) warped by a and the image, inside
+    the object."""
     h, w = gray.shape
-    warped = cv2.warpAffine(ref.gray, a, (w, h), flags=cv2.INTER_LINEAR)
-    m = cv2.warpAffine(ref.mask, a, (w, h), flags=cv2.INTER_NEAREST) > 127
+    vg, vm = ref.views[view] if ref.views else (ref.gray, ref.mask)
+    warped = cv2.warpAffine(vg, a, (w, h), flags=cv2.INTER_LINEAR)
+    m = cv2.warpAffine(vm, a, (w, h), flags=cv2.INTER_NEAREST) > 127
     m = cv2.erode(m.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
     if m.sum() < 30:
         return -1.0
@@ -54,10 +59,28 @@ def verify(ref: Reference, pts: np.ndarray, pairs: np.ndarray, gray: np.ndarray,
            cfg: VisionConfig, size_range) -> dict | None:
     """Fit reference -> image on the matches and check it; a result dict or None.
 
+    Each view of the reference (``reference.tilted_view``) is fitted on its own matches, the
+    views with most matches first; the best-correlating view that passes is the answer.
     size_range bounds the imaged ball diameter (image px).
     """
     if len(pairs) < cfg.min_inliers:
         return None
+    view_of = ref.view_of[pairs[:, 0]] if ref.view_of is not None else np.zeros(len(pairs), int)
+    counts = np.bincount(view_of)
+    best = None
+    order = np.argsort(-counts, kind="stable")[:_VIEWS_FITTED]
+    for v in order:  # a view with far fewer matches than the best-matched one shows less
+        if counts[v] < max(cfg.min_inliers, _VIEW_SHARE * counts[order[0]]):
+            break
+        found = _verify_view(ref, pts, pairs[view_of == v], gray, cfg, size_range, int(v))
+        if found is not None and (best is None or found["ncc"] > best["ncc"]):
+            best = found
+        if best is not None and best["ncc"] >= cfg.trusted_ncc:
+            break  # this view shows the ball's side: no other will do better
+    return best
+
+
+def _verify_view(ref, pts, pairs, gray, cfg: VisionConfig, size_range, view: int):
     a, inl = fit_transform(ref.keypoints[pairs[:, 0], :2], pts[pairs[:, 1], :2], cfg,
                            size_range, max(ref.gray.shape), np.random.default_rng(cfg.seed))
     if a is None:
@@ -65,10 +88,11 @@ def verify(ref: Reference, pts: np.ndarray, pairs: np.ndarray, gray: np.ndarray,
     n_inl = len(np.unique(pairs[inl, 1]))  # distinct scene points: pyramid copies count once
     if n_inl < cfg.min_inliers or n_inl < cfg.min_inlier_ratio * len(np.unique(pairs[:, 1])):
         return None
-    score = ncc(ref, a, gray)
+    score = ncc(ref, a, gray, view)
     if score < cfg.min_ncc:
         return None
-    return dict(affine=a, pts=pts, pairs=pairs, inliers=inl, n_inliers=n_inl, ncc=score)
+    return dict(affine=a, pts=pts, pairs=pairs, inliers=inl, n_inliers=n_inl, ncc=score,
+                view=view)
 
 
 def search_region(ref: Reference, det, gray: np.ndarray, box, cfg: VisionConfig) -> dict | None:
