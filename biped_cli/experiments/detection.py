@@ -28,6 +28,7 @@ from biped_cli.atomic import atomic_dir, atomic_path
 from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError, NotFoundError, OutputError
 from biped_cli.experiments import detection_accuracy as vision_accuracy
+from biped_cli.experiments.detection_images import read_image, read_scene
 from biped_cli.outputs.sheets import add_sheet, workbook
 from biped_cli.sim import scene
 from biped_cli.vision import drawing, localization, ranging
@@ -57,21 +58,6 @@ def write_reference(cfg: VisionConfig, path: Path = REFERENCE_PATH) -> Path:
     with atomic_path(path) as tmp:
         tmp.write_bytes(cv2.imencode(".png", image)[1].tobytes())
     return path
-
-
-def read_image(path: Path, what: str) -> np.ndarray:
-    """An image file as BGR(A); ConfigError if it is missing or unreadable."""
-    path = Path(path)
-    if not path.exists():
-        raise ConfigError(f"{what} image {path} does not exist")
-    if not path.is_file():  # a folder, a device (/dev/zero), a FIFO: reading could hang
-        raise ConfigError(f"{what} image {path} is not a regular file")
-    image = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
-    if image is None or image.size == 0:
-        raise ConfigError(f"{what} image {path} cannot be read as an image")
-    if image.dtype != np.uint8:
-        image = cv2.convertScaleAbs(image, alpha=255.0 / max(float(image.max()), 1.0))
-    return image
 
 
 def load_reference(cfg: VisionConfig, reference_path: Path | None = None) -> np.ndarray:
@@ -171,16 +157,15 @@ def _write_xlsx(path: Path, summary: dict) -> None:
 def _scene(cfg: VisionConfig, camera, ball_xy, rotation_deg: float, scene_path):
     """(rendered shot or None, BGR image, view, projection, scene name) of a photo or render."""
     if scene_path is not None:
-        image = read_image(scene_path, "scene")
+        image, (w, h) = read_scene(scene_path, max(FIGURE_MAX_PX, cfg.work_max_px))
         image = image[..., :3] if image.ndim == 3 else image
-        h, w = image.shape[:2]
         view, proj = scene.camera_matrices(replace(cfg, image_width=w, image_height=h), camera)
-        return None, image, view, proj, str(scene_path)
+        return None, image, view, proj, str(scene_path), (w, h)
     ball_xy = tuple(cfg.ball_default_xy if ball_xy is None else ball_xy)
     with scene.SceneRenderer(cfg, camera) as renderer:
         shot = renderer.render(ball_xy, rotation_deg)
     name = f"rendered ball x={ball_xy[0]:.2f} y={ball_xy[1]:.2f} rot={rotation_deg:g}"
-    return shot, shot.bgr, shot.view, shot.projection, name
+    return shot, shot.bgr, shot.view, shot.projection, name, shot.bgr.shape[1::-1]
 
 
 def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
@@ -199,10 +184,10 @@ def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
     reference_img = load_reference(cfg, reference_path)
     reference = vision.prepare_reference(reference_img, cfg)
     camera = resolve_camera(cfg, camera_params)
-    shot, scene_img, view, proj, scene_name = _scene(cfg, camera, ball_xy, rotation_deg,
-                                                     scene_path)
-    height, width = scene_img.shape[:2]
-    det = vision.detect(reference, scene_img, cfg)
+    shot, scene_img, view, proj, scene_name, (width, height) = _scene(
+        cfg, camera, ball_xy, rotation_deg, scene_path)
+    image_scale = scene_img.shape[1] / width  # < 1 for a large JPEG decoded reduced
+    det = _scaled(vision.detect(reference, scene_img, cfg), 1.0 / image_scale)
     if det is None:
         loc = None
     elif scene_path is not None and not camera_params:
@@ -212,8 +197,11 @@ def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
     else:
         loc = _localize(cfg, det, shot, view, proj, width, height)
     world = None if loc is None else loc["world_xyz_m"]
-    scene_points = vision.strongest_points(scene_img, cfg) if det is None else \
-        det.scene_keypoints
+    if det is None:
+        scene_points = vision.strongest_points(scene_img, cfg)
+        scene_points[:, :3] /= image_scale
+    else:
+        scene_points = det.scene_keypoints
     summary = {
         "scene": scene_name, "found": det is not None, "detector": cfg.detector,
         "reference_keypoints": len(reference.keypoints),
@@ -227,7 +215,8 @@ def run_detection(cfg: VisionConfig, ball_xy=None, rotation_deg: float = 0.0,
     }
     if shot is not None:
         summary["ground_truth"] = _ground_truth(cfg, shot, det, world)
-    _write_outputs(out_dir, reference, reference_img, scene_img, det, scene_points, summary)
+    _write_outputs(out_dir, reference, reference_img, scene_img, det, scene_points, summary,
+                   image_scale)
     if det is None:
         raise NotFoundError(f"no ball found in the scene; figures and detection.json are in "
                             f"{out_dir}")
@@ -249,28 +238,37 @@ def _scene_points_what(det) -> str:
     return "scene points of the candidate region"
 
 
-def _for_display(scene_img, det, scene_points):
+def _scaled(det, c: float):
+    """The detection with its pixel quantities multiplied by c (another image size)."""
+    if det is None or c == 1.0:
+        return det
+    scale = lambda ps: tuple((float(x * c), float(y * c)) for x, y in ps)  # noqa: E731
+    kps = det.scene_keypoints.copy()
+    kps[:, :3] *= c
+    return replace(det, polygon_px=scale(det.polygon_px), centre_px=scale([det.centre_px])[0],
+                   bottom_left_px=scale([det.bottom_left_px])[0], scene_keypoints=kps,
+                   radius_px=det.radius_px * c, work_scale=det.work_scale / c,
+                   affine=tuple(tuple(v * c for v in row) for row in det.affine),
+                   region_px=tuple(int(round(v * c)) for v in det.region_px))
+
+
+def _for_display(scene_img, det, scene_points, image_scale: float = 1.0):
     """The scene, detection and points scaled so the image is at most FIGURE_MAX_PX wide or
-    high (a 6000x4000 photo's figures would take seconds to encode), and that scale."""
+    high (a 6000x4000 photo's figures would take seconds to encode), and that scale (figure
+    px per frame px). image_scale is scene_img's px per frame px (a photo decoded reduced)."""
     g = min(1.0, FIGURE_MAX_PX / max(scene_img.shape[:2]))
-    if g == 1.0:
-        return scene_img, det, scene_points, g
-    small = cv2.resize(scene_img, None, fx=g, fy=g, interpolation=cv2.INTER_AREA)
+    c = g * image_scale
+    small = scene_img if g == 1.0 else cv2.resize(scene_img, None, fx=g, fy=g,
+                                                  interpolation=cv2.INTER_AREA)
     pts = scene_points.copy()
-    pts[:, :3] *= g
-    if det is not None:
-        scale = lambda ps: tuple((float(x * g), float(y * g)) for x, y in ps)  # noqa: E731
-        kps = det.scene_keypoints.copy()
-        kps[:, :3] *= g
-        det = replace(det, polygon_px=scale(det.polygon_px), centre_px=scale([det.centre_px])[0],
-                      bottom_left_px=scale([det.bottom_left_px])[0], scene_keypoints=kps)
-    return small, det, pts, g
+    pts[:, :3] *= c
+    return small, _scaled(det, c), pts, c
 
 
 def _write_outputs(out_dir, reference, reference_img, scene_img, det, scene_points,
-                   summary) -> None:
+                   summary, image_scale: float = 1.0) -> None:
     """Every file of the sighting into a temporary folder that replaces ``out_dir`` whole."""
-    scene_img, det, scene_points, g = _for_display(scene_img, det, scene_points)
+    scene_img, det, scene_points, g = _for_display(scene_img, det, scene_points, image_scale)
     summary["figure_scale"] = g  # figure px per scene px
     ok, buf = cv2.imencode(".png", scene_img)
     try:

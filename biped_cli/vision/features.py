@@ -78,7 +78,12 @@ def work_image(scene_bgr: np.ndarray, cfg: VisionConfig) -> tuple[np.ndarray, fl
     scene = as_bgr(scene_bgr, "scene")[..., :3]
     f = min(1.0, cfg.work_max_px / max(scene.shape[:2]))
     if f < 1.0:  # shrink first: cheaper than converting a large photo to grey
-        scene = cv2.resize(scene, None, fx=f, fy=f, interpolation=cv2.INTER_AREA)
+        k = int(1.0 / f) // 2 * 2  # an even whole factor first: OpenCV's fast area path
+        if k >= 4:
+            scene = cv2.resize(scene, (scene.shape[1] // k, scene.shape[0] // k),
+                               interpolation=cv2.INTER_AREA)
+        size = (max(1, round(scene_bgr.shape[1] * f)), max(1, round(scene_bgr.shape[0] * f)))
+        scene = cv2.resize(scene, size, interpolation=cv2.INTER_AREA)
     return cv2.cvtColor(np.ascontiguousarray(scene), cv2.COLOR_BGR2GRAY), f
 
 

@@ -1,0 +1,127 @@
+"""The parts issue 19 added for the 3-D shaded ball: synthesised reference views, the colour
+model of the ball against its ground, contrast peaks for small balls, and large JPEGs decoded
+reduced. (Their effect on the broader set is measured by benchmarks/bench_vision_balls.py;
+docs/vision.md has the ablation.)"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import cv2
+import numpy as np
+import photo_scenes
+import pytest
+import textures
+
+from biped_cli.config.vision import VisionConfig
+from biped_cli.experiments import detection as detection_run
+from biped_cli.experiments.detection import load_reference
+from biped_cli.vision import ballmask, candidates
+from biped_cli.vision import features as vision
+from biped_cli.vision.reference import tilted_view
+
+CFG = VisionConfig()
+
+
+@pytest.fixture(scope="module")
+def flat():
+    return load_reference(CFG)
+
+
+def _gray_mask(flat):
+    return cv2.cvtColor(flat[..., :3], cv2.COLOR_BGR2GRAY), flat[..., 3]
+
+
+def test_a_view_at_no_tilt_is_the_reference(flat):
+    gray, mask = _gray_mask(flat)
+    g, m = tilted_view(gray, mask, 0.0, 0.0)
+    inside = m > 0
+    assert inside.sum() > 0.6 * (mask > 0).sum()  # the grazing rim is left out
+    assert np.abs(g[inside].astype(int) - gray[inside]).max() <= 1
+
+
+def test_a_tilted_view_sees_the_sphere_from_the_side():
+    """A dot on the reference's sphere at 35 deg towards the image's +x comes to the centre
+    of the view tilted 35 deg that way; the reference's centre moves to -x."""
+    n = 201
+    gray = np.full((n, n), 200, np.uint8)
+    mask = np.zeros((n, n), np.uint8)
+    cv2.circle(mask, (100, 100), 100, 255, -1)
+    r, c = n / 2.0, (n - 1) / 2.0
+    dot = (int(round(c + r * math.sin(math.radians(35)))), 100)
+    cv2.circle(gray, dot, 4, 0, -1)
+    g, m = tilted_view(gray, mask, 35.0, 0.0)
+    ys, xs = np.nonzero((g < 100) & (m > 0))
+    assert abs(xs.mean() - c) < 2 and abs(ys.mean() - c) < 2
+    assert m[100, 5] > 0 and m[100, n - 5] == 0  # the side the reference did not see is out
+
+
+def test_the_reference_holds_its_views(flat):
+    ref = vision.prepare_reference(flat, CFG)
+    assert len(ref.views) == 1 + len(CFG.view_directions_deg)
+    assert ref.view_of.shape == (len(ref.keypoints),)
+    assert set(np.unique(ref.view_of)) == set(range(len(ref.views)))
+    alone = vision.prepare_reference(flat, replace(CFG, view_directions_deg=()))
+    assert len(alone.views) == 1 and len(alone.keypoints) == (ref.view_of == 0).sum()
+
+
+def _ball_on(kind: str, radius: float, centre, seed: int = 3):
+    rng = np.random.default_rng(seed)
+    frame = textures.texture(kind, rng)
+    frame = photo_scenes._paste_ball(frame, load_reference(CFG), centre, radius, 20.0)
+    return np.clip(frame, 0, 255).astype(np.uint8)
+
+
+def test_the_colour_model_tells_the_ball_from_grass():
+    centre, radius = (300.0, 220.0), 60.0
+    frame = _ball_on("grass", radius, centre)
+    prob, s, (x0, y0) = ballmask.ball_probability(frame, (330.0, 220.0), radius)  # 0.5 R off
+    h, w = prob.shape
+    yy, xx = np.mgrid[0:h, 0:w]
+    d = np.hypot(xx / s + x0 - centre[0], yy / s + y0 - centre[1]) / radius
+    assert prob[d < 0.9].mean() > 170 and prob[(d > 1.2) & (d < 2.0)].mean() < 60
+
+
+def test_the_colour_outline_recovers_an_off_centre_estimate():
+    centre, radius = (300.0, 220.0), 60.0
+    frame = _ball_on("gravel", radius, centre)
+    got = ballmask.refine_on_colour(frame, 1.0, (325.0, 205.0), 55.0, 0.8, (0.85, 1.2))
+    assert got is not None
+    (u, v), r = got
+    assert math.hypot(u - centre[0], v - centre[1]) < 0.1 * radius
+    assert abs(r / radius - 1) < 0.1
+
+
+def test_a_small_ball_on_gravel_is_a_contrast_peak():
+    centre, radius = (420.0, 130.0), 18.0
+    gray = cv2.cvtColor(_ball_on("gravel", radius, centre), cv2.COLOR_BGR2GRAY)
+    boxes = candidates.contrast_peaks(gray, CFG)
+    assert 0 < len(boxes) <= CFG.contrast_peaks
+    x, y, w, h = boxes[0]
+    assert x <= centre[0] <= x + w and y <= centre[1] <= y + h
+    assert not candidates.contrast_peaks(gray, replace(CFG, contrast_peaks=0))
+
+
+def test_a_large_jpeg_is_decoded_reduced_and_placed_in_full_pixels(tmp_path):
+    centre, radius = (300.0, 220.0), 50.0
+    small = _ball_on("grass", radius, centre)
+    big = cv2.resize(small, None, fx=5, fy=5, interpolation=cv2.INTER_CUBIC)  # 3200x2400
+    path = tmp_path / "big.jpg"
+    cv2.imwrite(str(path), big, [cv2.IMWRITE_JPEG_QUALITY, 90])
+    image, size = detection_run.read_scene(path, 1280)
+    assert size == (3200, 2400) and image.shape[:2] == (1200, 1600)  # decoded at 1/2
+    s = detection_run.run_detection(CFG, None, 0.0, tmp_path / "out", scene_path=path)
+    assert s["image_size_px"] == [3200, 2400]
+    u, v = s["detection"]["centre_px"]
+    assert math.hypot(u - 5 * centre[0], v - 5 * centre[1]) < 0.1 * 5 * radius
+    assert s["detection"]["radius_px"] == pytest.approx(5 * radius, rel=0.1)
+    assert s["figure_scale"] == pytest.approx(1280 / 3200)
+
+
+def test_a_png_or_a_small_jpeg_is_read_whole(tmp_path):
+    img = _ball_on("grass", 30.0, (200.0, 200.0))
+    for name in ("a.png", "a.jpg"):
+        cv2.imwrite(str(tmp_path / name), img)
+        image, size = detection_run.read_scene(tmp_path / name, 1280)
+        assert image.shape[:2] == (480, 640) and size == (640, 480)
