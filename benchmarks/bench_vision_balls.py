@@ -2,6 +2,7 @@
 
     .venv/bin/python benchmarks/bench_vision_balls.py [--part held_out|tune|both]
         [--per-cell 50] [--empty 15] [--seed 19] [--set FIELD=VALUE ...] [--show-misses]
+        [--compare "FIELD=VALUE;FIELD=VALUE" ...]
 
 The set is tests/ball_scenes.py: balls of radius 15-150 px (four bands), flat and 3-D shaded,
 30 % partly occluded (up to 30 % of the ball hidden), half motion-blurred, JPEG'd, on grass,
@@ -55,6 +56,14 @@ def _part(part, args, cfg, ref, flat) -> None:
     balls = ball_scenes.ball_set(part, args.per_cell, args.seed + SEEDS[part], flat)
     empty = ball_scenes.empty_set(part, args.empty, args.seed + SEEDS[part])
     gen = time.perf_counter() - t0
+    _run(part, args, cfg, ref, balls, empty, gen)
+    for variant in args.compare:  # the ablation: each variant on the same frames
+        vcfg = _override(cfg, variant.split(";"))
+        print(f"\n--- {part}, {variant}:")
+        _run(part, args, vcfg, vision.prepare_reference(flat, vcfg), balls, empty, gen)
+
+
+def _run(part, args, cfg, ref, balls, empty, gen) -> None:
     rows, ms = [], []
     for s in balls:
         t = time.perf_counter()
@@ -71,6 +80,15 @@ def _part(part, args, cfg, ref, flat) -> None:
     _table(rows, "kind", ball_scenes.KINDS, lambda s: s.kind)
     _table(rows, "ball", ("flat", "3d"), lambda s: s.style)
     _table(rows, "occluded", (False, True), lambda s: s.occluded > 0)
+    _table(rows, "blurred", (False, True), lambda s: s.blur_px > 0)
+    print("  found per kind x radius band: " + "  ".join(f"{b:>9}" for b in bands))
+    for k in ball_scenes.KINDS:
+        cells = []
+        for b in bands:
+            got = [e for s, e in rows if s.kind == k and bands[ball_scenes.band_of(s.radius_px)]
+                   == b]
+            cells.append(f"{sum(e is not None and e < 0.15 for e in got):4}/{len(got):<4}")
+        print(f"  {k:29}" + "  ".join(f"{c:>9}" for c in cells))
     print("  cells (kind x band) below 98 %: " + (", ".join(
         f"{k} {b} {sum(e is not None and e < 0.15 for s, e in rows if s.kind == k and bands[ball_scenes.band_of(s.radius_px)] == b)}/"  # noqa: E501
         f"{sum(1 for s, _ in rows if s.kind == k and bands[ball_scenes.band_of(s.radius_px)] == b)}"  # noqa: E501
@@ -97,6 +115,8 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=19)
     ap.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE")
     ap.add_argument("--show-misses", action="store_true")
+    ap.add_argument("--compare", action="append", default=[], metavar="F=V[;F=V]",
+                    help="also run these settings on the same frames (the ablation)")
     args = ap.parse_args()
     cfg = _override(VisionConfig(), args.set)
     flat = load_reference(cfg)

@@ -137,6 +137,10 @@ def test_vision_config_fields_are_documented_and_loader_friendly():
     ({"reference_scales": ()}, "vision.reference_scales"),
     ({"ball_default_xy": (1.0,)}, "vision.ball_default_xy"),
     ({"far_m": 0.01}, "vision.far_m"),
+    ({"view_tilt_deg": 90.0}, "vision.view_tilt_deg"),
+    ({"view_scales": ()}, "vision.view_scales"),
+    ({"contrast_peaks": -1}, "vision.contrast_peaks"),
+    ({"outline_cue": "edges"}, "vision.outline_cue"),
 ])
 def test_validate_names_the_bad_field(change, words):
     problems = replace(CFG, **change).validate()

@@ -215,6 +215,7 @@ class VisionConfig:
         if not self.reference_scales or any(not 0 < s <= 4 for s in self.reference_scales):
             problems.append(f"vision.reference_scales must be non-empty, each in (0, 4], got "
                             f"{self.reference_scales}")
+        problems += self._view_problems()
         if len(self.ball_default_xy) != 2:
             problems.append(f"vision.ball_default_xy needs 2 numbers (x y), got "
                             f"{self.ball_default_xy}")
@@ -230,4 +231,16 @@ class VisionConfig:
             problems.append(f"vision.far_m ({self.far_m}) must exceed near_m ({self.near_m})")
         if self.camera_height_m <= 0:
             problems.append(f"vision.camera_height_m must be > 0, got {self.camera_height_m}")
+        return problems
+
+    def _view_problems(self) -> list[str]:
+        """Problems with the synthesised views and contrast peaks (issue 19)."""
+        problems = []
+        if not 0.0 <= self.view_tilt_deg <= 60.0:
+            problems.append(f"vision.view_tilt_deg must be in [0, 60], got {self.view_tilt_deg}")
+        if not self.view_scales or any(not 0 < s <= 4 for s in self.view_scales):
+            problems.append(f"vision.view_scales must be non-empty, each in (0, 4], got "
+                            f"{self.view_scales}")
+        if self.contrast_peaks < 0 or self.contrast_peak_min < 0:
+            problems.append("vision.contrast_peaks and vision.contrast_peak_min must be >= 0")
         return problems

@@ -122,15 +122,29 @@ def _search(ref: Reference, gray: np.ndarray, cfg: VisionConfig):
 def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bool):
     """The first verified candidate in this copy of the frame, or None."""
     pts, desc = features(make_detector(cfg.detector, cfg.frame_points), gray, cfg.frame_points)
-    pairs = match(ref, desc, cfg) if desc is not None else np.zeros((0, 2), int)
-    region_det = make_detector(cfg.detector, cfg.n_scene_points)
+    if desc is None:
+        desc, pts = np.zeros((0, 32), np.uint8), np.zeros((0, 5))
     h, w = gray.shape
+    # The reference's own points first: a ball showing the reference's side verifies at the
+    # first vote peak, and the synthesised views need not be matched at all.
+    pairs = match(ref, desc, cfg, "own")
+    first = vote_candidates(ref, pts, pairs, gray.shape, cfg)[:1]
+    for cand in first:
+        found = verify(ref, pts, cand.pairs, gray, cfg, (1.2 * cand.radius_px,
+                                                         3.4 * cand.radius_px))
+        if found is not None and found["ncc"] >= cfg.trusted_ncc:
+            return found, _clip(cand.box, w, h), "vote peak, whole-frame points"
+    pairs = np.concatenate([pairs, match(ref, desc, cfg, "synthesised")])
+    region_det = make_detector(cfg.detector, cfg.n_scene_points)
     small = 2.6 * cfg.region_max_radius_px  # widest region worth describing afresh
     tried = []
     for cand in vote_candidates(ref, pts, pairs, gray.shape, cfg):
         r = cand.radius_px
         box = _clip(cand.box, w, h)
-        found = verify(ref, pts, cand.pairs, gray, cfg, (1.2 * r, 3.4 * r))
+        # A small candidate has too few whole-frame points to tell the views apart: its
+        # region, described afresh below, is fitted on every view.
+        found = verify(ref, pts, cand.pairs, gray, cfg, (1.2 * r, 3.4 * r),
+                       views=1 if max(box[2:]) <= small else None)
         if found is not None:
             return found, box, "vote peak, whole-frame points"
         if max(box[2:]) <= small:
@@ -138,7 +152,7 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
             if found is not None:
                 return found, box, "vote peak, region described afresh"
             tried.append(cand)
-    for box in (contrast_blobs(gray, cfg) + contrast_peaks(gray, cfg)) if blobs else ():
+    for box in _region_candidates(gray, cfg) if blobs else ():
         x, y, bw, bh = box
         centre = np.array([x + bw / 2.0, y + bh / 2.0])
         if max(bw, bh) > small or any(
@@ -149,6 +163,12 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
         if found is not None:
             return found, box, "contrast blob, region described afresh"
     return None
+
+
+def _region_candidates(gray: np.ndarray, cfg: VisionConfig):
+    """The contrast blobs, then (only if none verified) the contrast peaks."""
+    yield from contrast_blobs(gray, cfg)
+    yield from contrast_peaks(gray, cfg)
 
 
 def _clip(box, w: int, h: int) -> tuple[int, int, int, int]:

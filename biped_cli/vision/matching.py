@@ -17,24 +17,40 @@ from biped_cli.vision.detectors import descriptor_scale, features, norm
 from biped_cli.vision.msac import fit_transform
 from biped_cli.vision.reference import Reference
 
-_VIEWS_FITTED = 2  # views tried per candidate, most matches first
-_VIEW_SHARE = 0.5  # ... and only those with at least this share of the most-matched's
+_VIEWS_FITTED = 1  # synthesised views tried per candidate after the reference, most matched
 
 
-def match(ref: Reference, desc: np.ndarray, cfg: VisionConfig) -> np.ndarray:
-    """Putative matches (K, 2) [reference index, scene index] by ratio or threshold test."""
+def match(ref: Reference, desc: np.ndarray, cfg: VisionConfig, views: str = "all") -> np.ndarray:
+    """Putative matches (K, 2) [reference index, scene index] by ratio or threshold test.
+
+    views: "own" (the reference's own points), "synthesised" (the other views' points) or
+    "all" (both). The two are matched apart, so that a panel's twin in another view does not
+    fail the ratio test."""
+    if ref.view_of is None or len(ref.views) <= 1:
+        if views == "synthesised":
+            return np.zeros((0, 2), int)
+        return _match(ref.descriptors, ref.detector, desc, cfg)
+    if views == "all":
+        return np.concatenate([match(ref, desc, cfg, "own"),
+                               match(ref, desc, cfg, "synthesised")])
+    keep = np.nonzero((ref.view_of == 0) if views == "own" else (ref.view_of > 0))[0]
+    pairs = _match(ref.descriptors[keep], ref.detector, desc, cfg)
+    return np.c_[keep[pairs[:, 0]], pairs[:, 1]] if len(pairs) else pairs
+
+
+def _match(descriptors: np.ndarray, detector: str, desc: np.ndarray, cfg: VisionConfig):
     k = min(cfg.knn_candidates + (1 if cfg.match_mode == "ratio" else 0), len(desc))
     if k == 0 or (cfg.match_mode == "ratio" and k < 2):
         return np.zeros((0, 2), int)
-    dtype = cv2.CV_32S if norm(ref.detector) == cv2.NORM_HAMMING else cv2.CV_32F
-    dist, idx = cv2.batchDistance(ref.descriptors, desc, dtype, normType=norm(ref.detector),
+    dtype = cv2.CV_32S if norm(detector) == cv2.NORM_HAMMING else cv2.CV_32F
+    dist, idx = cv2.batchDistance(descriptors, desc, dtype, normType=norm(detector),
                                   K=k)  # each reference point's k nearest, nearest first
     dist = dist.astype(np.float64)
     if cfg.match_mode == "ratio":  # keep the k-1 nearest that pass against the k-th
         ok = dist[:, :-1] < cfg.ratio_threshold * dist[:, -1:]
         idx = idx[:, :-1]
     else:
-        ok = dist < cfg.distance_threshold * descriptor_scale(ref.detector)
+        ok = dist < cfg.distance_threshold * descriptor_scale(detector)
     rows = np.nonzero(ok)[0]
     return np.unique(np.c_[rows, idx[ok]], axis=0).reshape(-1, 2).astype(int)
 
@@ -56,22 +72,24 @@ def ncc(ref: Reference, a: np.ndarray, gray: np.ndarray, view: int = 0) -> float
 
 
 def verify(ref: Reference, pts: np.ndarray, pairs: np.ndarray, gray: np.ndarray,
-           cfg: VisionConfig, size_range) -> dict | None:
+           cfg: VisionConfig, size_range, views: int | None = None) -> dict | None:
     """Fit reference -> image on the matches and check it; a result dict or None.
 
-    Each view of the reference (``reference.tilted_view``) is fitted on its own matches, the
-    views with most matches first; the best-correlating view that passes is the answer.
-    size_range bounds the imaged ball diameter (image px).
+    The reference's own matches are fitted first, then (unless ``views`` is 1) those of the
+    synthesised view (``reference.tilted_view``) with the most matches, each on its own; the
+    better-correlating fit that passes is the answer. size_range bounds the imaged ball
+    diameter (image px).
     """
     if len(pairs) < cfg.min_inliers:
         return None
     view_of = ref.view_of[pairs[:, 0]] if ref.view_of is not None else np.zeros(len(pairs), int)
-    counts = np.bincount(view_of)
+    counts = np.bincount(view_of, minlength=max(1, len(ref.views)))
     best = None
-    order = np.argsort(-counts, kind="stable")[:_VIEWS_FITTED]
-    for v in order:  # a view with far fewer matches than the best-matched one shows less
-        if counts[v] < max(cfg.min_inliers, _VIEW_SHARE * counts[order[0]]):
-            break
+    # The reference itself first, then the synthesised views with the most matches.
+    order = [0] + [v for v in np.argsort(-counts, kind="stable") if v != 0]
+    for v in order[:views or 1 + _VIEWS_FITTED]:
+        if counts[v] < cfg.min_inliers or (v > 0 and counts[v] < counts[0]):
+            continue  # a view with fewer matches than the reference's own sees less of it
         found = _verify_view(ref, pts, pairs[view_of == v], gray, cfg, size_range, int(v))
         if found is not None and (best is None or found["ncc"] > best["ncc"]):
             best = found
