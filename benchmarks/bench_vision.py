@@ -11,6 +11,7 @@ plus the same balls in random 3-D orientations.
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import time
 from dataclasses import replace
@@ -23,14 +24,17 @@ from biped_cli.experiments.detection import load_reference
 from biped_cli.sim import scene
 from biped_cli.vision import features as vision
 
+CPU_MS: list[float] = []  # CPU time of every timed detect (all threads): less bound to load
+
 
 def _median_ms(ref, frame, cfg, repeat: int) -> tuple[float, object]:
     """Median wall time (ms) of detect on one frame, and its result."""
     times, out = [], None
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         out = vision.detect(ref, frame, cfg)
         times.append((time.perf_counter() - t) * 1000.0)
+        CPU_MS.append((time.process_time() - c) * 1000.0)
     return statistics.median(times), out
 
 
@@ -83,10 +87,12 @@ def main() -> None:
         cfg = replace(base, detector=name)
         ref = vision.prepare_reference(load_reference(cfg), cfg)
         ms, scores = [], []
+        CPU_MS.clear()
         for shot in shots:
             m, det = _median_ms(ref, shot.bgr, cfg, args.repeat)
             ms.append(m)
             scores.append(vision_accuracy.score(det, shot, cfg))
+        cpu_ms = statistics.median(CPU_MS)
         empty_ms, false_pos = [], 0
         for shot in empty:
             m, det = _median_ms(ref, shot.bgr, cfg, args.repeat)
@@ -105,6 +111,8 @@ def main() -> None:
                          for t in tumbled)
         print(f"         any ball orientation: {tumbled_ok}/{len(tumbled)} found within "
               "0.15 radii and 5 cm")
+        print(f"         CPU time per ball frame, median: {cpu_ms:.1f} ms (all threads; load "
+              f"average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
         by_band = {}
         for s in scores:
             by_band.setdefault(min(int(s.distance_m * 2) / 2, 2.0), []).append(s)
