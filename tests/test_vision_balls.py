@@ -80,7 +80,7 @@ def test_held_out_balls_are_mostly_found_within_015_radii(held_out):
         good += det is not None and np.hypot(det.centre_px[0] - s.centre_px[0],
                                               det.centre_px[1] - s.centre_px[1]) < \
             0.15 * s.radius_px
-    assert good >= 0.55 * len(balls), f"{good}/{len(balls)}"
+    assert good >= 0.75 * len(balls), f"{good}/{len(balls)}"  # 30/32 on this draw
 
 
 def test_no_ball_is_found_where_there_is_none(held_out):
