@@ -6,17 +6,22 @@ a robust affine fit, the reference outline mapped into the scene — runs here a
 1. The frame is scaled down to at most ``work_max_px`` on its longer side (a bounded time for
    a photo of any size); everything below is in those work pixels until the answer is scaled
    back.
-2. The reference is described once at several scales (``biped_cli.vision.reference``).
+2. The reference is described once at several scales, with views of the ball from other
+   sides synthesised from it (``biped_cli.vision.reference``).
 3. The whole frame's ``frame_points`` strongest points are matched to the reference, and the
-   matches vote for ball centres and sizes (``biped_cli.vision.candidates``). At each vote
-   peak, strongest first, the transform is fitted on the peak's own matches and verified
-   (``biped_cli.vision.matching``); failing that, the peak's region is described afresh,
-   resized so the ball is ``region_target_px`` wide, and verified.
-4. Then the high-contrast blobs are searched the same way (small far balls that the whole
-   frame's points miss).
-5. The centre is refined on the ball's round outline (``biped_cli.vision.silhouette``), since the
-   reference shows one side of the ball and the scene may show another; the radius is
-   measured on the outline (sub-pixel), which ranging by apparent size needs.
+   matches vote for ball centres and sizes (``biped_cli.vision.candidates``): the reference's
+   own points first, then, unless its first peak verified as the reference's side, the
+   synthesised views' too. At each vote peak, strongest first, the transform is fitted on the
+   peak's own matches and verified (``biped_cli.vision.matching``); failing that, the peak's
+   region is described afresh, resized so the ball is ``region_target_px`` wide, and verified.
+4. Then the high-contrast blobs and the centre-surround contrast peaks are searched the same
+   way (small far balls that the whole frame's points miss), and then the frame at the other
+   ``search_scales``.
+5. The centre is refined on the ball's outline — on a colour model of the ball against its
+   ground (``biped_cli.vision.ballmask``), else on grey-level edges
+   (``biped_cli.vision.silhouette``) — since the reference shows one side of the ball and the
+   scene may show another; the radius is measured on the outline (sub-pixel), which ranging
+   by apparent size needs.
 
 The first candidate that verifies is the answer; if none does, the answer is None.
 """
