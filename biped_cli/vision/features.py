@@ -6,17 +6,22 @@ a robust affine fit, the reference outline mapped into the scene — runs here a
 1. The frame is scaled down to at most ``work_max_px`` on its longer side (a bounded time for
    a photo of any size); everything below is in those work pixels until the answer is scaled
    back.
-2. The reference is described once at several scales (``biped_cli.vision.reference``).
+2. The reference is described once at several scales, with views of the ball from other
+   sides synthesised from it (``biped_cli.vision.reference``).
 3. The whole frame's ``frame_points`` strongest points are matched to the reference, and the
-   matches vote for ball centres and sizes (``biped_cli.vision.candidates``). At each vote
-   peak, strongest first, the transform is fitted on the peak's own matches and verified
-   (``biped_cli.vision.matching``); failing that, the peak's region is described afresh,
-   resized so the ball is ``region_target_px`` wide, and verified.
-4. Then the high-contrast blobs are searched the same way (small far balls that the whole
-   frame's points miss).
-5. The centre is refined on the ball's round outline (``biped_cli.vision.silhouette``), since the
-   reference shows one side of the ball and the scene may show another; the radius is
-   measured on the outline (sub-pixel), which ranging by apparent size needs.
+   matches vote for ball centres and sizes (``biped_cli.vision.candidates``): the reference's
+   own points first, then, unless its first peak verified as the reference's side, the
+   synthesised views' too. At each vote peak, strongest first, the transform is fitted on the
+   peak's own matches and verified (``biped_cli.vision.matching``); failing that, the peak's
+   region is described afresh, resized so the ball is ``region_target_px`` wide, and verified.
+4. Then the high-contrast blobs and the centre-surround contrast peaks are searched the same
+   way (small far balls that the whole frame's points miss), and then the frame at the other
+   ``search_scales``.
+5. The centre is refined on the ball's outline — on a colour model of the ball against its
+   ground (``biped_cli.vision.ballmask``), else on grey-level edges
+   (``biped_cli.vision.silhouette``) — since the reference shows one side of the ball and the
+   scene may show another; the radius is measured on the outline (sub-pixel), which ranging
+   by apparent size needs.
 
 The first candidate that verifies is the answer; if none does, the answer is None.
 """
@@ -33,7 +38,8 @@ import numpy as np
 
 from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError
-from biped_cli.vision.candidates import contrast_blobs, vote_candidates
+from biped_cli.vision.ballmask import refine_on_colour
+from biped_cli.vision.candidates import contrast_blobs, contrast_peaks, vote_candidates
 from biped_cli.vision.detectors import available_detectors, features, make_detector
 from biped_cli.vision.matching import match, search_region, verify
 from biped_cli.vision.reference import Reference, as_bgr, prepare_reference
@@ -68,6 +74,8 @@ class Detection:
     matches: np.ndarray  # (K, 2) int: reference index, scene index
     inliers: np.ndarray  # (K,) bool
     radius_source: str = "transform"  # "outline": measured on the outline (see detect)
+    view: int = 0  # which view of the reference verified (0: the reference itself)
+    centre_source: str = "transform"  # or "colour outline", "grey outline" (see _place)
 
 
 def work_image(scene_bgr: np.ndarray, cfg: VisionConfig) -> tuple[np.ndarray, float]:
@@ -75,7 +83,12 @@ def work_image(scene_bgr: np.ndarray, cfg: VisionConfig) -> tuple[np.ndarray, fl
     scene = as_bgr(scene_bgr, "scene")[..., :3]
     f = min(1.0, cfg.work_max_px / max(scene.shape[:2]))
     if f < 1.0:  # shrink first: cheaper than converting a large photo to grey
-        scene = cv2.resize(scene, None, fx=f, fy=f, interpolation=cv2.INTER_AREA)
+        k = int(1.0 / f) // 2 * 2  # an even whole factor first: OpenCV's fast area path
+        if k >= 4:
+            scene = cv2.resize(scene, (scene.shape[1] // k, scene.shape[0] // k),
+                               interpolation=cv2.INTER_AREA)
+        size = (max(1, round(scene_bgr.shape[1] * f)), max(1, round(scene_bgr.shape[0] * f)))
+        scene = cv2.resize(scene, size, interpolation=cv2.INTER_AREA)
     return cv2.cvtColor(np.ascontiguousarray(scene), cv2.COLOR_BGR2GRAY), f
 
 
@@ -114,15 +127,29 @@ def _search(ref: Reference, gray: np.ndarray, cfg: VisionConfig):
 def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bool):
     """The first verified candidate in this copy of the frame, or None."""
     pts, desc = features(make_detector(cfg.detector, cfg.frame_points), gray, cfg.frame_points)
-    pairs = match(ref, desc, cfg) if desc is not None else np.zeros((0, 2), int)
-    region_det = make_detector(cfg.detector, cfg.n_scene_points)
+    if desc is None:
+        desc, pts = np.zeros((0, 32), np.uint8), np.zeros((0, 5))
     h, w = gray.shape
+    # The reference's own points first: a ball showing the reference's side verifies at the
+    # first vote peak, and the synthesised views need not be matched at all.
+    pairs = match(ref, desc, cfg, "own")
+    first = vote_candidates(ref, pts, pairs, gray.shape, cfg)[:1]
+    for cand in first:
+        found = verify(ref, pts, cand.pairs, gray, cfg, (1.2 * cand.radius_px,
+                                                         3.4 * cand.radius_px))
+        if found is not None and found["ncc"] >= cfg.trusted_ncc:
+            return found, _clip(cand.box, w, h), "vote peak, whole-frame points"
+    pairs = np.concatenate([pairs, match(ref, desc, cfg, "synthesised")])
+    region_det = make_detector(cfg.detector, cfg.n_scene_points)
     small = 2.6 * cfg.region_max_radius_px  # widest region worth describing afresh
     tried = []
     for cand in vote_candidates(ref, pts, pairs, gray.shape, cfg):
         r = cand.radius_px
         box = _clip(cand.box, w, h)
-        found = verify(ref, pts, cand.pairs, gray, cfg, (1.2 * r, 3.4 * r))
+        # A small candidate has too few whole-frame points to tell the views apart: its
+        # region, described afresh below, is fitted on every view.
+        found = verify(ref, pts, cand.pairs, gray, cfg, (1.2 * r, 3.4 * r),
+                       views=1 if max(box[2:]) <= small else None)
         if found is not None:
             return found, box, "vote peak, whole-frame points"
         if max(box[2:]) <= small:
@@ -130,7 +157,7 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
             if found is not None:
                 return found, box, "vote peak, region described afresh"
             tried.append(cand)
-    for box in contrast_blobs(gray, cfg) if blobs else ():
+    for box in _region_candidates(gray, cfg) if blobs else ():
         x, y, bw, bh = box
         centre = np.array([x + bw / 2.0, y + bh / 2.0])
         if max(bw, bh) > small or any(
@@ -141,6 +168,12 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
         if found is not None:
             return found, box, "contrast blob, region described afresh"
     return None
+
+
+def _region_candidates(gray: np.ndarray, cfg: VisionConfig):
+    """The contrast blobs, then (only if none verified) the contrast peaks."""
+    yield from contrast_blobs(gray, cfg)
+    yield from contrast_peaks(gray, cfg)
 
 
 def _clip(box, w: int, h: int) -> tuple[int, int, int, int]:
@@ -173,25 +206,8 @@ def detect(reference, scene_bgr: np.ndarray, cfg: VisionConfig) -> Detection | N
     # the scene, so the true radius lies between the transform's two scale factors.
     sv = np.linalg.svd(a[:, :2], compute_uv=False)
     radius = float(np.sqrt(sv[0] * sv[1])) * ref.radius
-    # A warped reference that correlates this well shows the reference's side: its fitted
-    # centre is right, and an outline search could only be misled by round edges nearby.
-    if cfg.refine_outline and found["ncc"] < cfg.trusted_ncc:
-        inl = found["pairs"][found["inliers"]]
-        focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
-        spread = float(np.sqrt(sv[0] / sv[1]))
-        refined = refine_centre(gray, centre, radius, cfg.outline_search, focal,
-                                radius_range=(0.85 / spread, 1.15 * spread),
-                                inside_px=found["pts"][inl[:, 1], :2])
-        if refined is not None:
-            shift = np.subtract(refined[0], centre)
-            centre, radius, poly = centre + shift, refined[1], poly + shift
-    # The transform's scale is that of the matched panels, which perspective makes a few %
-    # off the outline's; ranging by size needs the outline's own across-radius.
-    focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
-    measured = outline_radius(gray, centre, radius, focal) if cfg.measure_outline else None
-    source = "transform"
-    if measured is not None and abs(measured / radius - 1.0) < cfg.outline_radius_tolerance:
-        radius, source = measured, "outline"
+    centre, radius, source, placed = _place(found, centre, radius, sv, gray, scene_bgr, f, cfg)
+    poly = poly + (centre - apply(ref.centre[None])[0])
     # Back to frame pixels.
     a, poly, centre, radius = a / f, poly / f, centre / f, radius / f
     pts = found["pts"].copy()
@@ -208,4 +224,42 @@ def detect(reference, scene_bgr: np.ndarray, cfg: VisionConfig) -> Detection | N
         radius_px=radius, ncc=found["ncc"], region_px=tuple(int(round(v / f)) for v in box),
         search=how, work_scale=f, time_ms=(time.perf_counter() - t0) * 1000.0,
         reference_keypoints=ref.keypoints, scene_keypoints=pts, matches=found["pairs"],
-        inliers=found["inliers"], radius_source=source)
+        inliers=found["inliers"], radius_source=source, view=found.get("view", 0),
+        centre_source=placed)
+
+
+def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
+           cfg: VisionConfig):
+    """The ball's centre and radius (work px) from its outline near the fitted ones, with
+    where each came from: (centre, radius, radius source, centre source)."""
+    placed = "transform"
+    # A warped reference that correlates this well shows the reference's side: its fitted
+    # centre is right, and an outline search could only be misled by round edges nearby. A
+    # synthesised view is never trusted so: it shows the ball from the nearest of a few
+    # directions only.
+    if cfg.refine_outline and (found["ncc"] < cfg.trusted_ncc or found.get("view", 0) > 0):
+        inl = found["pairs"][found["inliers"]]
+        focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
+        spread = float(np.sqrt(sv[0] / sv[1]))
+        rr, inside = (0.85 / spread, 1.15 * spread), found["pts"][inl[:, 1], :2]
+        refined = None
+        if cfg.outline_cue == "colour":
+            refined = refine_on_colour(as_bgr(scene_bgr, "scene"), f, centre, radius,
+                                       cfg.outline_search, rr, inside)
+            placed = "colour outline"
+        if refined is None:
+            refined = refine_centre(gray, centre, radius, cfg.outline_search, focal,
+                                    radius_range=rr, inside_px=inside)
+            placed = "grey outline"
+        if refined is None:
+            placed = "transform"
+        else:
+            centre, radius = np.asarray(refined[0]), refined[1]
+    # The transform's scale is that of the matched panels, which perspective makes a few %
+    # off the outline's; ranging by size needs the outline's own across-radius.
+    focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
+    measured = outline_radius(gray, centre, radius, focal) if cfg.measure_outline else None
+    source = "transform"
+    if measured is not None and abs(measured / radius - 1.0) < cfg.outline_radius_tolerance:
+        radius, source = measured, "outline"
+    return centre, radius, source, placed
