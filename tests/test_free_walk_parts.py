@@ -201,3 +201,17 @@ def test_the_generator_writes_both_shipped_copies(robot):
     text = gen.build(robot)
     assert (root / "urdf" / ROBOTS[robot]).read_text() == text
     assert resolve_urdf(None, robot).read_text() == text
+
+
+def test_a_closed_plan_rests_between_the_feet_as_the_next_plan_will():
+    stance = fs.Footstep("left", 0.0, 0.11, 0.0)
+    target = (0.02, 0.0, 0.0)  # within the tolerance: one step beside the stance foot
+    steps = fs.plan(stance, target, LIM, 8)
+    assert [s.side for s in steps] == ["right"]  # no closing step of the stance foot
+    sup, end = fs.ends([stance] + steps, LIM.width_m, 0.02)
+    assert sup == [stance]  # the closing foot gets no single support of its own
+    assert end == pytest.approx([0.01 + 0.02, 0.0])  # midway, 0.02 m ahead
+    # at that touchdown the next plan is empty: the ZMP goes between the feet, as planned
+    assert fs.plan(steps[0], target, LIM, 8, other=stance) == []
+    far = fs.plan(stance, (2.0, 0.0, 0.0), LIM, 4)
+    assert fs.ends([stance] + far, LIM.width_m, 0.02)[0] == [stance] + far

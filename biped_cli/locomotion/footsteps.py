@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 OTHER = {"left": "right", "right": "left"}
+TOL_M, TOL_RAD = 0.03, 0.06  # a pose within these of the target has reached it
 SIDE_SIGN = {"left": 1.0, "right": -1.0}
 
 
@@ -82,18 +83,17 @@ def next_frame(frame, target, lim: StepLimits, near_m: float) -> tuple[float, fl
 
 
 def plan(stance: Footstep, target, lim: StepLimits, n_steps: int,
-         other: Footstep | None = None, tol_m: float = 0.03, tol_rad: float = 0.06
+         other: Footstep | None = None, tol_m: float = TOL_M, tol_rad: float = TOL_RAD
          ) -> list[Footstep]:
     """Up to ``n_steps`` landings after ``stance`` toward the target pose; the list ends with
-    the feet side by side at the target once it is reached, and is empty when they already
-    are (``other``: where the other foot is)."""
+    the feet side by side at the target once it is reached (a closing step of the last
+    stance foot only where it does not already stand beside the last landing, within the
+    tolerances), and is empty when they already are (``other``: where the other foot is)."""
     steps, frame = [], frame_of(stance, lim.width_m)
     side, near = OTHER[stance.side], 2.0 * lim.max_step_m
-    if other is not None and _at(frame, target, tol_m, tol_rad):
-        beside = foot_at(frame, side, lim.width_m)
-        if math.hypot(beside.x - other.x, beside.y - other.y) < tol_m and abs(
-                wrap(beside.yaw - other.yaw)) < tol_rad:
-            return []
+    if other is not None and _at(frame, target, tol_m, tol_rad) and closes(
+            stance, other, lim.width_m, tol_m, tol_rad):
+        return []
     for _ in range(n_steps):
         nf = next_frame(frame, target, lim, near)
         steps.append(foot_at(nf, side, lim.width_m))
@@ -102,7 +102,9 @@ def plan(stance: Footstep, target, lim: StepLimits, n_steps: int,
                  or abs(nf[2] - frame[2]) > 1e-4)
         frame, side = nf, OTHER[side]
         if done or not moved:
-            steps.append(foot_at(frame, side, lim.width_m))  # close: feet side by side
+            last_other = steps[-2] if len(steps) >= 2 else stance
+            if not closes(steps[-1], last_other, lim.width_m, tol_m, tol_rad):
+                steps.append(foot_at(frame, side, lim.width_m))  # close: feet side by side
             break
     return steps
 
@@ -116,6 +118,37 @@ def keep_apart(stance: Footstep, land: Footstep, min_width_m: float) -> Footstep
     side = SIDE_SIGN[land.side] * max(SIDE_SIGN[land.side] * side, min_width_m)
     return Footstep(land.side, stance.x + c * fwd - s * side, stance.y + s * fwd + c * side,
                     land.yaw)
+
+
+def closes(before: Footstep, last: Footstep, width_m: float, tol_m: float = TOL_M,
+           tol_rad: float = TOL_RAD) -> bool:
+    """Whether ``last`` stands beside ``before``, feet side by side within the planner's
+    tolerances (the end of a plan: nothing swings after it)."""
+    beside = foot_at(frame_of(before, width_m), last.side, width_m)
+    return (last.side != before.side and math.hypot(beside.x - last.x, beside.y - last.y)
+            < tol_m and abs(wrap(beside.yaw - last.yaw)) < tol_rad)
+
+
+def stand_point(a: Footstep, b: Footstep, ahead_m: float) -> np.ndarray:
+    """Where the ZMP rests with the feet side by side at ``a`` and ``b``: their midpoint,
+    ``ahead_m`` forward (the soles' centre is ahead of the ankles)."""
+    yaw = math.atan2(math.sin(a.yaw) + math.sin(b.yaw), math.cos(a.yaw) + math.cos(b.yaw))
+    return 0.5 * (a.xy + b.xy) + ahead_m * np.array([math.cos(yaw), math.sin(yaw)])
+
+
+def ends(supports: list[Footstep], width_m: float, ahead_m: float
+         ) -> tuple[list[Footstep], np.ndarray | None]:
+    """The supports the ZMP stands on in turn, and where it rests after the last (None: on
+    the last). A plan that ends with the feet side by side rests the ZMP between them after
+    the closing step's double support, as the plan made at that touchdown will: the closing
+    foot gets no single support of its own (were it given one, the two plans would disagree
+    and the pattern would swing the CoM toward the closing foot and back)."""
+    if len(supports) >= 2:
+        end = stand_point(supports[-2], supports[-1], ahead_m)
+        if closes(supports[-2], supports[-1], width_m):
+            return supports[:-1], end
+        return supports, end
+    return supports, None
 
 
 def _at(frame, target, tol_m: float, tol_rad: float) -> bool:

@@ -121,16 +121,14 @@ class FreeWalker:
         return [self.est.feet[self.support]] + self.landings if self.landings else []
 
     def _build_ref(self, first_double_s: float | None = None) -> None:
-        mid = None
-        if self.landings and len(self.landings) >= 2:
-            a, b = self.landings[-2:]
-            mid = 0.5 * (a.xy + b.xy) + self.cfg.zmp_ahead_m * np.array(
-                [math.cos(b.yaw), math.sin(b.yaw)])
-        elif not self.landings:
-            f = self.est.feet
-            mid = 0.5 * (f["left"].xy + f["right"].xy)
-        self.ref = fs.zmp_reference(self.ref_start, self._supports(), self.timing, self.dt,
-                                    HORIZON_S, self.cfg.zmp_ahead_m, mid, first_double_s)
+        """The ZMP reference from now (``footsteps.ends``: a closed plan rests between the
+        feet; with nowhere to step, it goes to the feet's midpoint)."""
+        ahead = self.cfg.zmp_ahead_m
+        sup, mid = fs.ends(self._supports(), self.cfg.stance_width_m, ahead)
+        if not sup:
+            mid = fs.stand_point(self.est.feet["left"], self.est.feet["right"], ahead)
+        self.ref = fs.zmp_reference(self.ref_start, sup, self.timing, self.dt, HORIZON_S,
+                                    ahead, mid, first_double_s)
 
     def _replan(self, first: bool) -> None:
         """New footsteps from the estimated stance foot; a new ZMP reference from now."""
