@@ -2,7 +2,7 @@
 
     python benchmarks/free_walk.py positions [--grid tune|report] [--seed S]
     python benchmarks/free_walk.py pushes [--impulse 5] [--walks 20]
-    python benchmarks/free_walk.py push-limit [--impulses 5 7.5 10 12.5 15]
+    python benchmarks/free_walk.py push-limit [--impulses 5 7.5 10] [--first-seed 300]
     python benchmarks/free_walk.py speed
     python benchmarks/free_walk.py ablation [--impulse 5] [--walks 10]
     python benchmarks/free_walk.py seeds [--walks 20]
@@ -72,7 +72,7 @@ def run_all(jobs, n_jobs: int) -> list[dict]:
 
 
 def positions(args) -> None:
-    out = run_all([(xy, args.seed, None) for xy in grid(args.grid)], args.jobs)
+    out = run_all([(xy, args.seed, None, args.free) for xy in grid(args.grid)], args.jobs)
     print(f"grid {args.grid}, seed {args.seed}, ranging {RANGING}, load "
           f"{os.getloadavg()[0]:.1f}")
     print("| ball x, y (m) | distance | bearing | outcome | gap (m) | heading err (deg) | "
@@ -97,7 +97,8 @@ def positions(args) -> None:
 
 
 def pushes(args) -> None:
-    out = run_all([((3.0, 0.0), 100 + k, args.impulse) for k in range(args.walks)], args.jobs)
+    out = run_all([((3.0, 0.0), 100 + k, args.impulse, args.free) for k in range(args.walks)],
+                  args.jobs)
     ok = sum(r["outcome"] == "reached" for r in out)
     falls = sum(r["outcome"] == "fell" for r in out)
     print(f"{args.walks} walks to (3, 0) with a {args.impulse} N s push (time and direction "
@@ -108,21 +109,23 @@ def pushes(args) -> None:
 
 
 def push_limit(args) -> None:
-    print("each cell: of 10 walks to (3, 0) pushed in that direction at a time from the seed, "
-          "how many stayed up (no fall) / reached the ball")
+    print(f"each cell: of 10 walks to (3, 0) pushed in that direction at a time from the seed "
+          f"(seeds {args.first_seed}-{args.first_seed + 9}), how many stayed up (no fall) / "
+          f"reached the ball; load {os.getloadavg()[0]:.1f}")
     print("| impulse (N s) | forward | back | left | right |")
     print("|---|---|---|---|---|")
     for imp in args.impulses:
         row = []
         for deg in (0.0, 180.0, 90.0, -90.0):
-            jobs = [((3.0, 0.0), 300 + k, imp, deg) for k in range(10)]
+            jobs = [((3.0, 0.0), args.first_seed + k, imp, deg, args.free) for k in range(10)]
             res = Parallel(n_jobs=args.jobs)(delayed(_directed)(*j) for j in jobs)
             row.append(f"{sum(r != 'fell' for r in res)} / {sum(r == 'reached' for r in res)}")
         print(f"| {imp} | " + " | ".join(row) + " |")
 
 
 def seeds(args) -> None:
-    out = run_all([((3.0, 0.0), 200 + k, None) for k in range(args.walks)], args.jobs)
+    out = run_all([((3.0, 0.0), 200 + k, None, args.free) for k in range(args.walks)],
+                  args.jobs)
     odd = [(r["seed"], r["outcome"], round(r["gap"], 3)) for r in out if r["outcome"] != "reached"]
     print(f"{args.walks} seeds, no push, a ball at (3, 0): reached "
           f"{sum(r['outcome'] == 'reached' for r in out)}, fell "
@@ -130,7 +133,7 @@ def seeds(args) -> None:
           f"{os.getloadavg()[0]:.1f}")
 
 
-def _directed(xy, seed, impulse, deg) -> str:
+def _directed(xy, seed, impulse, deg, free=None) -> str:
     """A walk pushed in a given direction at a time drawn from the seed."""
     import biped_cli.locomotion.freemission as fm
 
@@ -143,14 +146,14 @@ def _directed(xy, seed, impulse, deg) -> str:
 
     fm.draw_push = fixed
     try:
-        return one(xy, seed, impulse)["outcome"]
+        return one(xy, seed, impulse, free)["outcome"]
     finally:
         fm.draw_push = draw
 
 
 def speed(args) -> None:
     t0 = time.perf_counter()
-    r = one((3.0 + 0.435, 0.0), 0, None)
+    r = one((3.0 + 0.435, 0.0), 0, None, args.free)
     print(f"straight walk to a ball 3.435 m ahead (3 m of walking): {r['outcome']}, "
           f"{r['steps']} steps, walking speed {r['steady_speed']:.3f} m/s (third to "
           f"third-last touchdown), mean {r['speed']:.3f} m/s over all {r['sim_s']:.1f} s "
@@ -194,8 +197,13 @@ def main() -> None:
     ap.add_argument("--impulse", type=float, default=5.0)
     ap.add_argument("--impulses", type=float, nargs="+", default=[5.0, 7.5, 10.0])
     ap.add_argument("--walks", type=int, default=20)
+    ap.add_argument("--first-seed", type=int, default=300,
+                    help="push-limit: the first of its 10 seeds (tune on others than 300)")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--free", nargs="*", default=[], metavar="KEY=VALUE",
+                    help="free: settings for every walk (e.g. max_adjust_m=0.15)")
     args = ap.parse_args()
+    args.free = {k: float(v) for k, v in (kv.split("=", 1) for kv in args.free)}
     {"positions": positions, "pushes": pushes, "push-limit": push_limit, "speed": speed,
      "ablation": ablation, "seeds": seeds}[args.what](args)
 
