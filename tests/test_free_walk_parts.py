@@ -215,3 +215,35 @@ def test_a_closed_plan_rests_between_the_feet_as_the_next_plan_will():
     assert fs.plan(steps[0], target, LIM, 8, other=stance) == []
     far = fs.plan(stance, (2.0, 0.0, 0.0), LIM, 4)
     assert fs.ends([stance] + far, LIM.width_m, 0.02)[0] == [stance] + far
+
+
+def test_rotation_of_is_rodrigues():
+    from scipy.spatial.transform import Rotation
+
+    from biped_cli.locomotion.freesense import rotation_of
+
+    v = np.array([0.3, -0.2, 0.5])
+    assert rotation_of(v) == pytest.approx(Rotation.from_rotvec(v).as_matrix(), abs=1e-12)
+    assert rotation_of(np.zeros(3)) == pytest.approx(np.eye(3))
+
+
+def test_the_attitude_filter_smooths_the_imus_noise_and_keeps_its_level():
+    from biped_cli.locomotion.freesense import Estimator, Reading
+
+    rng = np.random.default_rng(0)
+    dt, sigma, level = 1 / 240, math.radians(0.2), math.radians(1.0)
+    spread = {}
+    for tau in (0.0, 0.1):
+        est = Estimator(None, {}, 0.0, dt, 3.5)
+        est.attitude_tau_s = tau
+        rolls = []
+        for k in range(2400):
+            r = Reading(k * dt, {}, {}, level + rng.normal(0, sigma), rng.normal(0, sigma),
+                        rng.normal(0, math.radians(0.5), 3), {}, {})
+            est._attitude(r)
+            rolls.append(est.roll)
+        rolls = np.array(rolls[1200:])
+        spread[tau] = float(rolls.std())
+        assert rolls.mean() == pytest.approx(level, abs=math.radians(0.05))
+    assert spread[0.0] == pytest.approx(sigma, rel=0.1)
+    assert spread[0.1] < spread[0.0] / 4

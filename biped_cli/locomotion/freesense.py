@@ -75,6 +75,16 @@ class Senses:
                        {s: feet[s].force_n for s in SIDES}, cop)
 
 
+def rotation_of(v: np.ndarray) -> np.ndarray:
+    """The rotation (3x3) by the rotation vector ``v`` (rad; Rodrigues)."""
+    a = float(np.linalg.norm(v))
+    if a < 1e-12:
+        return np.eye(3)
+    k = np.asarray(v, float) / a
+    kx = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + math.sin(a) * kx + (1.0 - math.cos(a)) * (kx @ kx)
+
+
 def lipm_kalman_gain(dt_s: float, w: float, q_acc: float, r_pos: float) -> np.ndarray:
     """Steady-state Kalman gain (2,) of a CoM axis [c, c'] of the pendulum, measured in c."""
     a = np.array([[1.0 + 0.5 * (w * dt_s) ** 2, dt_s], [w * w * dt_s, 1.0]])
@@ -107,6 +117,24 @@ class Estimator:
         self.torso_rot = np.eye(3)
         self.torso_pos = np.zeros(3)
         self.yaw = 0.0
+        self.roll = self.pitch = 0.0
+        self.attitude_tau_s = 0.0  # the attitude filter's time constant (s; 0: the IMU's)
+
+    def _attitude(self, r: Reading) -> None:
+        """The torso's attitude: the gyro's rates integrated, roll and pitch drawn toward the
+        IMU's with the time constant ``attitude_tau_s`` (a complementary filter: the gyro
+        is smooth, the IMU's attitude is noisy from reading to reading but does not drift;
+        0: the IMU's attitude as read). The heading is the gyro's alone."""
+        if self.attitude_tau_s <= 0:
+            tilted = rot_y(r.pitch) @ rot_x(r.roll)
+            self.yaw += float((tilted @ r.gyro)[2]) * self.dt
+            self.roll, self.pitch = r.roll, r.pitch
+            self.torso_rot = rot_z(self.yaw) @ tilted
+            return
+        roll, pitch, self.yaw = tilt(self.torso_rot @ rotation_of(r.gyro * self.dt))
+        k = min(1.0, self.dt / self.attitude_tau_s)
+        self.roll, self.pitch = roll + k * wrap(r.roll - roll), pitch + k * (r.pitch - pitch)
+        self.torso_rot = rot_z(self.yaw) @ rot_y(self.pitch) @ rot_x(self.roll)
 
     def _foot_in_torso(self, side: str, legs) -> tuple[np.ndarray, np.ndarray]:
         return self.body.frames(side, legs[side])["foot"]
@@ -130,9 +158,7 @@ class Estimator:
         """New readings while standing on ``stance`` (its pose is taken as known)."""
         ankle_t, _ = self._foot_in_torso(stance, r.legs)
         foot = self.feet[stance]
-        tilted = rot_y(r.pitch) @ rot_x(r.roll)
-        self.yaw += float((tilted @ r.gyro)[2]) * self.dt
-        self.torso_rot = rot_z(self.yaw) @ tilted
+        self._attitude(r)
         ankle_w = np.array([foot.x, foot.y, self.ankle_h])
         self.torso_pos = ankle_w - self.torso_rot @ ankle_t
         com = self.torso_pos + self.torso_rot @ self.body.com(r.legs)
@@ -166,5 +192,5 @@ class Estimator:
     def foot_tilt(self, r: Reading, side: str) -> tuple[float, float]:
         """Estimated roll and pitch (rad) of a foot in the world: IMU attitude and encoders."""
         _, foot_rt = self._foot_in_torso(side, r.legs)
-        roll, pitch, _ = tilt(rot_y(r.pitch) @ rot_x(r.roll) @ foot_rt)
+        roll, pitch, _ = tilt(rot_y(self.pitch) @ rot_x(self.roll) @ foot_rt)
         return roll, pitch

@@ -68,6 +68,7 @@ class FreeWalker:
     def __init__(self, body: BodyModel, est: Estimator, cfg: FreeWalkConfig, dt_s: float,
                  torso_z0_m: float, thigh_m: float, shank_m: float) -> None:
         self.body, self.est, self.cfg, self.dt = body, est, cfg, dt_s
+        est.attitude_tau_s = cfg.attitude_tau_s
         self.legs_len = (thigh_m, shank_m)
         self.torso_z0 = torso_z0_m
         self.torso_z, self.zc = walking_heights(body, cfg, est.ankle_h)
