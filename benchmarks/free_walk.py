@@ -152,13 +152,15 @@ def _directed(xy, seed, impulse, deg, free=None) -> str:
 
 
 def speed(args) -> None:
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     r = one((3.0 + 0.435, 0.0), 0, None, args.free)
+    cpu = time.process_time() - c0
     print(f"straight walk to a ball 3.435 m ahead (3 m of walking): {r['outcome']}, "
           f"{r['steps']} steps, walking speed {r['steady_speed']:.3f} m/s (third to "
           f"third-last touchdown), mean {r['speed']:.3f} m/s over all {r['sim_s']:.1f} s "
           f"simulated (stand and settle included), {time.perf_counter() - t0:.2f} s wall "
-          f"with a look at every touchdown, load {os.getloadavg()[0]:.1f}")
+          f"({cpu:.2f} s CPU: the wall time on an idle core) with a look at every touchdown, "
+          f"load {os.getloadavg()[0]:.1f}")
 
 
 ABLATIONS = {
