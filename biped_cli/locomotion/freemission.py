@@ -218,7 +218,7 @@ class FreeMission:
         elif max(abs(roll), abs(pitch)) > math.radians(wc.fall_max_pitch_deg):
             why = f"torso tilted {math.degrees(max(abs(roll), abs(pitch))):.0f} deg"
         else:
-            other = w.foot_loads().other_link
+            other = w.foot_loads(support=False).other_link
             why = None if other is None else f"{other} on the ground"
         if why is not None:
             self.fall = why

@@ -32,7 +32,9 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
     Returns an (M, 2) array without repeating the first vertex; collinear points are dropped.
     Fewer than three distinct points give the distinct points themselves (a degenerate hull).
     """
-    pts = np.unique(np.asarray(points, dtype=float).reshape(-1, 2), axis=0)
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    pts = pts[np.lexsort((pts[:, 1], pts[:, 0]))]  # by x, then y; then without repeats
+    pts = pts[np.concatenate(([True], np.any(pts[1:] != pts[:-1], axis=1)))[:len(pts)]]
     if len(pts) < 3:
         return pts
 

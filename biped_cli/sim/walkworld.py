@@ -166,8 +166,9 @@ class WalkWorld(Simulator):
         _, orn = self._p.getBasePositionAndOrientation(self._robot)
         return math.degrees(self._p.getEulerFromQuaternion(orn)[0])
 
-    def foot_loads(self) -> FootLoads:
-        """Foot force sensors (and the fall test's other links) from one contact query."""
+    def foot_loads(self, support: bool = True) -> FootLoads:
+        """Foot force sensors (and the fall test's other links) from one contact query;
+        ``support`` False leaves the support polygon empty (a fall test needs none)."""
         force = {s: 0.0 for s in SIDES}
         moment = {s: 0.0 for s in SIDES}
         xs: dict[str, list[float]] = {s: [] for s in SIDES}
@@ -183,7 +184,9 @@ class WalkWorld(Simulator):
             force[side] += c[9]
             moment[side] += c[9] * c[6][0]
             xs[side].append(c[6][0])
-        return FootLoads(force, moment, xs, other, self._support([s for s in SIDES if xs[s]]))
+        loaded = [s for s in SIDES if xs[s]] if support else []
+        return FootLoads(force, moment, xs, other, self._support(loaded) if loaded
+                         else np.zeros((0, 2)))
 
     def _support(self, sides: list[str]) -> np.ndarray:
         """The support polygon (world x, y) of these feet's soles, where they were when the
