@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from biped_cli.locomotion import task
+from biped_cli.locomotion import protocol
 from biped_cli.report import walk_record
 from biped_cli.report.data import scan
 from biped_cli.report.walk import load_walks
@@ -69,7 +69,7 @@ def test_the_good_record_is_usable_and_every_tampering_is_named():
 
 
 def test_the_reports_pushed_threshold_is_the_walks():
-    assert walk_record.MOVED_M == task.MOVED_M
+    assert walk_record.MOVED_M == protocol.MOVED_M
 
 
 def test_tampered_walks_are_skipped_one_line_each_and_counted(tmp_path, cli):

@@ -16,7 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-OTHER = {"left": "right", "right": "left"}
+from biped_cli.sim.model import OTHER
+
 TOL_M, TOL_RAD = 0.03, 0.06  # a pose within these of the target has reached it
 SIDE_SIGN = {"left": 1.0, "right": -1.0}
 

@@ -26,13 +26,13 @@ from biped_cli.locomotion.freeeyes import FreeEyes
 from biped_cli.locomotion.freesense import Estimator, Senses, tilt
 from biped_cli.locomotion.freewalk import FreeWalker, walking_heights
 from biped_cli.locomotion.lipm import omega
-from biped_cli.locomotion.protocol import Outcome
+from biped_cli.locomotion.protocol import MOVED_M, Outcome
 from biped_cli.locomotion.records import FreeStride, FreeWalkResult
 from biped_cli.sim import stability
 from biped_cli.sim.freeworld import FreeWorld
+from biped_cli.sim.model import OTHER
 from biped_cli.sim.walkworld import Motors
 
-MOVED_M = 0.01  # a ball that moved more than this (m) before the stop was pushed
 PUSH_S = 0.1  # a push lasts this long (s)
 SIGHTINGS = 2  # the ball's estimate is the mean of this many latest sightings
 STAGE_CODES = ("stand", "search", "walk", "settle", "done")
@@ -199,7 +199,7 @@ class FreeMission:
         rec.foot_true = (float(f.ankle_m[0]), float(f.ankle_m[1]),
                          math.degrees(tilt(f.rotation)[2]))
         rec.foot_est = (ev.estimate.x, ev.estimate.y, math.degrees(ev.estimate.yaw))
-        other = feet["left" if ev.side == "right" else "right"].ankle_m
+        other = feet[OTHER[ev.side]].ankle_m
         rec.step_m = float(np.hypot(*(f.ankle_m[:2] - other[:2])))
         rec.adjusted_m = ev.adjusted_m
         self.strides.append(FreeStride(len(self.strides), ctl.swing, ev.t_s))

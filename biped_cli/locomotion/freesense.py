@@ -21,7 +21,7 @@ from biped_cli.locomotion.bodymodel import BodyModel
 from biped_cli.locomotion.footsteps import Footstep, wrap
 from biped_cli.locomotion.legik import from_urdf, rot_x, rot_y, rot_z
 from biped_cli.sim.freeworld import FreeWorld
-from biped_cli.sim.model import SIDES
+from biped_cli.sim.model import OTHER, SIDES
 
 
 @dataclass(frozen=True)
@@ -179,7 +179,7 @@ class Estimator:
     def landed(self, r: Reading, side: str) -> Footstep:
         """``side`` has touched down: its position from the other foot by the encoders, its
         heading from the gyro's and the encoders' (odometry)."""
-        other = "left" if side == "right" else "right"
+        other = OTHER[side]
         a_o, _ = self._foot_in_torso(other, r.legs)
         a_s, r_s = self._foot_in_torso(side, r.legs)
         rel = self.torso_rot @ (a_s - a_o)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-from biped_cli.sim.model import PITCH_JOINTS
+from biped_cli.sim.model import OTHER, PITCH_JOINTS
 from biped_cli.sim.walkworld import LegGeometry
 
 HIP, KNEE, ANKLE = PITCH_JOINTS
@@ -63,7 +63,7 @@ def split_stance(geo: LegGeometry, leading: str, dx_m: float) -> dict[str, Leg]:
     """Standing on both feet where they landed, ``dx_m`` apart (ankle to ankle, ``leading``
     ahead): straight legs, soles flat, torso upright midway between the ankles."""
     h = math.asin(min(0.5, max(0.0, dx_m) / (2.0 * (geo.thigh_m + geo.shank_m))))
-    trailing = "right" if leading == "left" else "left"
+    trailing = OTHER[leading]
     return {leading: leg(h, 0.0, -h), trailing: leg(-h, 0.0, h)}
 
 

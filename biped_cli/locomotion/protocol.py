@@ -34,6 +34,9 @@ from biped_cli.errors import (
     WalkFellError,
 )
 
+# a ball that moved more than this (m) before the stop was pushed: the outcome is missed
+MOVED_M = 0.01
+
 
 class Outcome(str, Enum):
     """How a walk ended (run.json ``outcome``); ``error`` is its exit code's error."""

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from biped_cli.sim.model import OTHER
 from biped_cli.sim.walkworld import FootLoads, WalkWorld
 
 
@@ -34,7 +35,6 @@ def read(world: WalkWorld) -> Readings:
     pitch, rate = world.torso_pitch()
     return Readings(world.sim_time_s, world.joint_angles_rad(), pitch, rate, world.foot_loads())
 
-OTHER = {"left": "right", "right": "left"}
 
 
 class ContactFilter:

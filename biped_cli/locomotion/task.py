@@ -23,13 +23,12 @@ from biped_cli.locomotion import kinematics as kin
 from biped_cli.locomotion.controller import Progress, WalkController
 from biped_cli.locomotion.curves import Reference
 from biped_cli.locomotion.falls import fall_reason
-from biped_cli.locomotion.protocol import Outcome, Targets
+from biped_cli.locomotion.protocol import MOVED_M, Outcome, Targets
 from biped_cli.locomotion.records import STAGES, TICK_FIELDS, StrideRecord, WalkResult
 from biped_cli.locomotion.sensing import OTHER, Readings, read
 from biped_cli.sim.model import JOINT_NAMES
 from biped_cli.sim.walkworld import WalkWorld
 
-MOVED_M = 0.01  # a ball that moved more than this (m) before the stop was pushed
 DEGREES = [i for i, name in enumerate(TICK_FIELDS) if name.endswith("_deg")]
 
 

@@ -18,7 +18,7 @@ from biped_cli.config.names import MAX_SEED
 from biped_cli.config.walk import GUIDES, TRAJECTORIES, WalkConfig
 
 OUTCOMES = ("reached", "fell", "missed", "ball_lost", "unreachable")
-#: a ball moved more than this (m) before the stop was pushed: locomotion.task.MOVED_M,
+#: a ball moved more than this (m) before the stop was pushed: locomotion.protocol.MOVED_M,
 #: repeated so the report never imports the simulator (a test keeps the two equal)
 MOVED_M = 0.01
 MAX_LOOKS = 100_000

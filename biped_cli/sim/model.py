@@ -19,13 +19,14 @@ LEG_JOINTS = ("hip_yaw", "hip_roll", *PITCH_JOINTS)
 # (ankle roll, hip roll both ways, a wide stance; urdf/README.md)
 ROBOTS = {"thesis10": "biped.urdf", "biped12": "biped12.urdf"}
 SIDES = ("left", "right")
+OTHER = {"left": "right", "right": "left"}  # each leg's other leg
 JOINT_NAMES = tuple(f"{side}_{j}" for side in SIDES for j in LEG_JOINTS)
 REQUIRED_LINKS = ("left_foot", "right_foot", "camera_link")
 
 
 def other_side(side: str) -> str:
     """The other leg's side: ``"right"`` for ``"left"`` and the reverse."""
-    return SIDES[1 - SIDES.index(side)]
+    return OTHER[side]
 
 
 def resolve_urdf(path: str | None, robot: str = "thesis10") -> Path:
