@@ -23,8 +23,8 @@ def walked(tmp_path_factory):
     from biped_cli.cli.main import main
 
     results = tmp_path_factory.mktemp("free")
-    code = main(["walk", "--robot", "biped12", "--ball", "1.2", "0.3", "--results",
-                 str(results), "-q"])
+    code = main(["walk", "--robot", "biped12", "--approach", "rule", "--ball", "1.2", "0.3",
+                 "--results", str(results), "-q"])
     (folder,) = results.glob("walk-biped12-none-*")
     return code, folder, json.loads((folder / "run.json").read_text())
 

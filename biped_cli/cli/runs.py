@@ -10,7 +10,7 @@ from typing import Annotated
 import typer
 
 from biped_cli.cli.app import _command_line, _config, app
-from biped_cli.cli.console import out, progress_bar
+from biped_cli.cli.console import err, out, progress_bar
 from biped_cli.cli.options import (
     SCENARIO_HELP,
     Backend,
@@ -74,7 +74,11 @@ def _run_phase(phase: str, joint: str, strides: int, quiet: bool, config: Path |
 
 @app.command(short_help="Learning phase: Q-learn a joint, store its table.")
 def learn(
-    joint: Joint,
+    joint: Joint = None,
+    task: Annotated[str, opt(
+        "joint (a joint's table, the thesis's task; needs --joint) or approach (the approach "
+        "to the ball on the free walker biped12: each step's length and the stop, learned on "
+        "the physics robot; --ball names the scenario).", "TASK")] = "joint",
     strides: Strides = 200,
     seed: Seed = None,
     config: ConfigFile = None,
@@ -87,6 +91,11 @@ def learn(
     quiet: Quiet = False,
 ) -> None:
     """Learning phase: Q-learning from the first grid state, then store the lookup table."""
+    if task != "joint":
+        _learn_approach(task, strides, quiet, config, results, store, ball, seed)
+        return
+    if joint is None:
+        raise typer.BadParameter("--joint is needed (or --task approach)", param_hint="--joint")
     _run_phase(
         "learning",
         joint,
@@ -101,6 +110,30 @@ def learn(
         backend=backend,
         scenario=scenario,
     )
+
+
+def _learn_approach(task: str, strides: int, quiet: bool, config: Path | None, results: Path,
+                    store: Path | None, ball, seed: int | None) -> None:
+    from biped_cli.errors import ConfigError
+    from biped_cli.experiments.approachwalk import run_approach_learning
+    from biped_cli.experiments.walk import check_ball
+
+    if task != "approach":
+        raise ConfigError(f"--task must be joint or approach, got {task!r}")
+    if ball is None:
+        raise ConfigError("--task approach needs --ball X Y (the scenario)")
+    cfg = resolve(config, {"run": {"seed": seed}, "walk": {"robot": "biped12"}})
+    xy = check_ball(cfg, ball)
+    say = (lambda line: None) if quiet else err.print
+    with progress_bar(strides, "approach learning", quiet, unit="episodes") as progress:
+        folder, info = run_approach_learning(cfg, xy, strides, results,
+                                             store or results / "lookup.sqlite",
+                                             _command_line(), say, progress)
+    if not quiet:
+        ends = ", ".join(f"{n} {k}" for k, n in info["episodes_ended"].items())
+        out.print(f"approach learned: {strides} episodes ({ends}) in "
+                  f"{info['timings_s']['learning_s']:.1f} s; scenario {info['scenario']}")
+        out.print(f"wrote {folder}")
 
 
 @app.command(short_help="Execution phase: follow a stored table.")

@@ -51,6 +51,13 @@ def walk(
         "--kick/--no-kick", help="After a reached stop, step the trailing leg through into "
         f"the ball and report how far it rolled {from_config('walk.kick')}.",
         show_default=False)] = None,
+    approach: Annotated[str | None, opt(
+        "biped12: learned (the scenario's approach table from the store, learned first when "
+        "absent: Q-learning of each step's length and the stop on the physics robot) or rule "
+        "(the hand rule, the ablation) [default: learned].", "HOW")] = None,
+    approach_episodes: Annotated[int | None, opt(
+        "biped12: learning episodes of a new approach table [default: 60].", "N", min=1,
+        max=2000)] = None,
     quiet: Quiet = False,
 ) -> None:
     """Walk to the ball it sees on the learned tables, and stop.
@@ -61,14 +68,19 @@ def walk(
     23 missed (stopped outside the band, or the ball was pushed).
     """
     from biped_cli.cli.app import _command_line
+    from biped_cli.cli.console import progress_bar
+    from biped_cli.experiments.approachwalk import approach_of
     from biped_cli.experiments.walk import WalkRequest, raise_for, run_walk
 
     cfg = resolve(config, {"run": {"seed": seed},
                            "walk": {"robot": robot, "guide": guide, "trajectory": trajectory,
                                     "kick": kick}})
+    how = approach_of(cfg, approach, push)
     req = WalkRequest(tuple(ball), results, store or results / "lookup.sqlite", _command_line(),
-                      push)
-    outcome = run_walk(cfg, req, None if quiet else err.print)
+                      push, how, approach_episodes)
+    with progress_bar(approach_episodes or 60, "approach learning", quiet,
+                      unit="episodes") as progress:
+        outcome = run_walk(cfg, req, None if quiet else err.print, progress)
     info = outcome.info
     if not quiet and info["outcome"] in ("reached", "fell", "missed"):
         t = info["timings_s"]
@@ -82,6 +94,10 @@ def walk(
         )
         if "kick" in info:
             out.print(kick_line(info))
+        if info.get("approach") in ("learned", "reused"):
+            out.print(f"approach: {info['approach']} (scenario {info['approach_scenario']}, "
+                      f"{info['approach_episodes']} learning episodes) in "
+                      f"{info['approach_learning_s']:.1f} s")
         out.print(f"wrote {outcome.folder}")
     raise_for(outcome)
 

@@ -67,7 +67,7 @@ def run_free_walk(config: Config, req, xy, push_ns: float | None, say) -> tuple[
     info = {"robot": w.robot, "guide": w.guide_mode, "trajectory": "free walker",
             "ball_xy_m": list(xy), "phase": "none", "stop_band_m": list(w.stop_band_m),
             "stop_aim_m": config.free.stop_aim_m, "aids": aids(config),
-            "ranging": config.vision.ranging}
+            "ranging": config.vision.ranging, "approach": "rule"}
     say(f"free walk (robot {w.robot}, no guide): looking for the ball")
     result = free_walk(config, xy, load_reference(config.vision), push_ns)
     timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s

@@ -54,6 +54,8 @@ class WalkRequest:
     store: Path
     command: str = "biped walk"
     push_ns: float | None = None  # free walk: a push of this impulse (N s), drawn from the seed
+    approach: str = "rule"  # free walk: "learned" (the store's approach table) or "rule"
+    approach_episodes: int | None = None  # learning episodes of a new approach table
 
 
 @dataclass(frozen=True)
@@ -146,12 +148,16 @@ def see(config: Config, req: WalkRequest, timings: dict) -> tuple[Config, dict]:
     return with_scenario(config, seen.scenario), info
 
 
-def run_walk(config: Config, req: WalkRequest, say=None) -> WalkOutcome:
+def run_walk(config: Config, req: WalkRequest, say=None, progress=None) -> WalkOutcome:
     """The whole mission; the folder is complete whatever the outcome (see ``raise_for``)."""
     say = say or (lambda line: None)
     xy = check_ball(config, req.ball_xy)
     req = dataclasses.replace(req, ball_xy=xy)
-    if config.walk.robot == "biped12":  # the free walk uses no lookup store
+    if config.walk.robot == "biped12" and req.approach == "learned":  # issue 17
+        from biped_cli.experiments.approachwalk import run_approach_walk
+
+        return WalkOutcome(*run_approach_walk(config, req, xy, say, progress))
+    if config.walk.robot == "biped12":  # the hand rule's free walk uses no lookup store
         from biped_cli.experiments.freewalk import run_free_walk
 
         return WalkOutcome(*run_free_walk(config, req, xy, req.push_ns, say))

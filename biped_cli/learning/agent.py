@@ -74,12 +74,12 @@ class QAgent:
         row = self.q[state]
         return row.index(max(row))
 
-    def update(self, state: int, action: int, reward: float, next_state: int) -> None:
-        """Q(s,a) += alpha * (reward + gamma * max Q(s',:) - Q(s,a))."""
+    def update(self, state: int, action: int, reward: float, next_state: int | None) -> None:
+        """Q(s,a) += alpha * (reward + gamma * max Q(s',:) - Q(s,a)); ``next_state`` None is
+        the end of an episode (a terminal move, as the approach's stop): nothing ahead."""
         row = self.q[state]
-        row[action] += self.cfg.alpha * (
-            reward + self.cfg.gamma * max(self.q[next_state]) - row[action]
-        )
+        ahead = 0.0 if next_state is None else max(self.q[next_state])
+        row[action] += self.cfg.alpha * (reward + self.cfg.gamma * ahead - row[action])
 
     def decay(self) -> None:
         """epsilon <- epsilon * decay after a counted step."""

@@ -92,6 +92,8 @@ class FreeMission:
         self.next_frame_s = 0.0
         self.push: dict | None = None
         self.fall: str | None = None
+        self.policy = None  # an approach policy, consulted at every touchdown (issue 17)
+        self.halt = False  # set by the policy: end the loop here (the walk goes on elsewhere)
 
     # ---------------------------------------------------------------- looking
     def frame_xy(self) -> np.ndarray:
@@ -167,6 +169,8 @@ class FreeMission:
                 return
             if ctl.landed_now:
                 self._landed()
+                if self.halt:
+                    return
             if ctl.done:
                 if self.mode == "search" and not self.look():
                     if not self._search_turn():
@@ -205,6 +209,8 @@ class FreeMission:
             self.look()
         if self.ball_est is not None and ctl.target is not None:
             rec.est_gap_m = float(np.hypot(*(np.asarray(ctl.target[:2]) - self.frame_xy())))
+        if self.policy is not None and self.mode == "walk" and not self.lost:
+            self.halt = self.policy.touchdown(self)
 
     def _fallen(self) -> bool:
         w, wc = self.world, self.wc
