@@ -14,6 +14,12 @@ a run::
     env = gymnasium.make("biped/Hip-v0", backend="pybullet", render_mode="rgb_array")
 
 ``gymnasium.make("biped_cli.envs:biped/Hip-v0", backend=...)`` imports the module itself first.
+
+``biped/Approach-v0`` (``Discrete`` step lengths and stop) and ``biped/ApproachContinuous-v0``
+(``Box``: the step length) are the approach to the ball on the free walker (issue 17;
+``experiments.approachenv``, named here by string: this package never imports the walker)::
+
+    env = gymnasium.make("biped/Approach-v0", ball=(1.5, 0.3), seed=0)
 """
 
 from __future__ import annotations
@@ -23,6 +29,8 @@ import gymnasium
 NAMESPACE = "biped"
 VERSION = 0
 THESIS_JOINTS = ("hip", "knee", "ankle")
+APPROACH_ID = f"{NAMESPACE}/Approach-v{VERSION}"
+APPROACH_BOX_ID = f"{NAMESPACE}/ApproachContinuous-v{VERSION}"
 
 
 def env_id(joint: str | None = None) -> str:
@@ -38,3 +46,7 @@ def register_envs() -> None:
     for name, kwargs in ids.items():
         if name not in gymnasium.registry:
             gymnasium.register(id=name, entry_point=entry, kwargs=kwargs)
+    approach = "biped_cli.experiments.approachenv:ApproachEnv"  # by name, as above
+    for name, kwargs in ((APPROACH_ID, {}), (APPROACH_BOX_ID, {"continuous": True})):
+        if name not in gymnasium.registry:
+            gymnasium.register(id=name, entry_point=approach, kwargs=kwargs)

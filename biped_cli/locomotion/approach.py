@@ -70,31 +70,45 @@ class ApproachPolicy:
 
     def touchdown(self, m: fm.FreeMission) -> bool:
         """Decide at this touchdown; True ends the mission's loop here."""
-        if self.stopped:  # the look at this touchdown re-aimed the walk: the stop stands
-            m.ctl.target = self.stop_pose
-            m.ctl._replan(first=False)
+        if self.stopped:
+            self.hold(m)
             return False
         if m.ball_est is None:
             return False
         remaining = self.remaining_m(m)
         if self.choose is None:
             return remaining <= self.task.start_m
-        if m.touched:
-            self.ended = "pushed"
+        if self.over(m):
             return True
-        if len(self.decisions) >= self.task.max_decisions:
-            self.ended = "timeout"
-            return True
-        s = self.task.state(remaining)
-        a = self.choose(s, remaining)
-        self.decisions.append(Decision(s, remaining, a, m.world.sim_time_s, time.perf_counter()))
-        apply_action(m, self.task, a)
-        self.stopped = a == self.task.stop
-        self.stop_pose = m.ctl.target
+        self.decide(m, self.choose(self.task.state(remaining), remaining), remaining)
         return False
 
+    def hold(self, m: fm.FreeMission) -> None:
+        """The look at this touchdown re-aimed the walk: the stop stands."""
+        m.ctl.target = self.stop_pose
+        m.ctl._replan(first=False)
 
-def apply_action(m: fm.FreeMission, task: ApproachTask, action: int) -> None:
+    def over(self, m: fm.FreeMission) -> bool:
+        """Whether the approach has ended without a stop: the ball touched, or out of
+        decisions (``ended`` says which)."""
+        if m.touched:
+            self.ended = "pushed"
+        elif len(self.decisions) >= self.task.max_decisions:
+            self.ended = "timeout"
+        return self.ended is not None
+
+    def decide(self, m: fm.FreeMission, action: int, remaining_m: float,
+               length_m: float | None = None) -> None:
+        """Take ``action`` here (a step of ``length_m`` instead of the action's, if given)."""
+        self.decisions.append(Decision(self.task.state(remaining_m), remaining_m, action,
+                                       m.world.sim_time_s, time.perf_counter()))
+        apply_action(m, self.task, action, length_m)
+        self.stopped = action == self.task.stop
+        self.stop_pose = m.ctl.target
+
+
+def apply_action(m: fm.FreeMission, task: ApproachTask, action: int,
+                 length_m: float | None = None) -> None:
     """Re-plan the steps from this touchdown: stop beside the stance foot, or walk on toward
     a point past the ball with the chosen step length as the longest step."""
     ctl = m.ctl
@@ -102,7 +116,8 @@ def apply_action(m: fm.FreeMission, task: ApproachTask, action: int) -> None:
     if action == task.stop:
         ctl.set_target(fs.frame_of(stance, m.fc.stance_width_m))
     else:
-        ctl.lim = dataclasses.replace(ctl.lim, max_step_m=task.steps_m[action])
+        step = task.steps_m[action] if length_m is None else float(length_m)
+        ctl.lim = dataclasses.replace(ctl.lim, max_step_m=step)
         frame = np.array(fs.frame_of(stance, m.fc.stance_width_m)[:2])
         d = m.ball_est - frame
         u = d / max(float(np.hypot(*d)), 1e-9)
@@ -164,37 +179,50 @@ class ApproachWorld:
 
     def prefix_result(self) -> FreeWalkResult:
         """The walk's result when it never reached the hand-over (fell, lost, stopped)."""
-        return self._score(self.prefix)
+        return self.score(self.prefix)
 
-    def episode(self, choose: Chooser, noise: int | None = None, keep: bool = False
-                ) -> Episode:
-        """One approach from the hand-over: ``noise`` reseeds the sensors' noise (learning
-        episodes each draw their own); ``keep`` keeps the walk's records and film whole."""
+    def fork(self, policy: ApproachPolicy, noise: int | None = None, keep: bool = False
+             ) -> fm.FreeMission:
+        """The mission at the hand-over again, with ``policy``: ``noise`` reseeds the sensors'
+        noise (learning episodes each draw their own); ``keep`` keeps the walk's records and
+        film whole (a learning episode records no film and starts its ticks afresh)."""
         w = self.world
         w.restore(self.handle)
         if self.eyes is not None:
             del self.eyes.looks[self.n_looks:]
         p = self.prefix
         memo = {id(w): w, id(self.eyes): self.eyes}
-        if not keep:  # a learning episode records no film, and starts its ticks afresh
+        if not keep:
             memo.update({id(p.film): [], id(p.rows): [], id(p.stages): []})
         m = copy.deepcopy(p, memo)
-        m.halt, m.policy = False, ApproachPolicy(self.task, choose)
+        m.halt, m.policy = False, policy
         if not keep:
             m.next_frame_s = math.inf
         if noise is not None:
             m.senses.rng = np.random.default_rng(np.random.SeedSequence(
                 [self.cfg.run.seed, zlib.crc32(b"approach/noise"), noise]))
+        return m
+
+    def episode(self, choose: Chooser, noise: int | None = None, keep: bool = False
+                ) -> Episode:
+        """One approach from the hand-over, ``choose`` deciding at every touchdown."""
+        m = self.fork(ApproachPolicy(self.task, choose), noise, keep)
         m.policy.touchdown(m)  # the hand-over touchdown's own decision
         m.run(None, self.cfg.run.seed)
-        pol = m.policy
-        ended = pol.ended or ("fell" if m.fall else "lost" if m.lost else
-                              "timeout" if m.timed_out else "stopped")
-        return Episode(pol.decisions, ended, self._score(m))
+        return Episode(m.policy.decisions, ended(m), self.score(m))
 
-    def _score(self, m: fm.FreeMission) -> FreeWalkResult:
+    def score(self, m: fm.FreeMission) -> FreeWalkResult:
+        """The walk's result from the world's truth; an approach that ended without a stop
+        (ball touched, out of decisions) is never reached."""
         result = fm._score(self.cfg, self.world, m, self.ball0, self.torso0, m.touched, self.t0)
         if m.policy is not None and m.policy.ended and result.outcome is Outcome.REACHED:
             result = dataclasses.replace(result, outcome=Outcome.MISSED,
                                          reason=f"the approach ended: {m.policy.ended}")
         return result
+
+
+def ended(m: fm.FreeMission) -> str:
+    """How an approach ended: stopped, fell, pushed, timeout or lost."""
+    pol = m.policy
+    return (pol.ended if pol is not None and pol.ended else "fell" if m.fall else
+            "lost" if m.lost else "timeout" if m.timed_out else "stopped")
