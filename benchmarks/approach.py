@@ -109,8 +109,15 @@ def main() -> None:
     a = ap.parse_args()
     pts = positions(a.positions)
     t0 = time.perf_counter()
-    rows = Parallel(n_jobs=a.jobs)(delayed(one)(xy, a.seed, a.episodes, a.variant) for xy in pts)
-    for r in rows:
+    rows = []
+    jobs = Parallel(n_jobs=a.jobs, return_as="generator_unordered")(
+        delayed(one)(xy, a.seed, a.episodes, a.variant) for xy in pts)
+    for r in jobs:  # each position as soon as it is done (and into --out's .jsonl)
+        rows.append(r)
+        if a.out:
+            a.out.parent.mkdir(parents=True, exist_ok=True)
+            with open(a.out.with_suffix(".jsonl"), "a", encoding="utf-8") as f:
+                f.write(json.dumps(r) + "\n")
         x, y = r["ball_xy_m"]
         ru, le = r["rule"], r["learned"]
         print(f"ball {x:+.2f} {y:+.2f} ({r['distance_m']:.2f} m): rule {ru['outcome']:8s} gap "
@@ -118,7 +125,8 @@ def main() -> None:
               f"learning {r.get('learning_wall_s', float('nan')):.0f} s (load "
               f"{r.get('load', float('nan')):.1f}) {r.get('learning_ended', {})} near: "
               f"{r.get('learned_near', [])}; table differs from the rule in "
-              f"{r.get('table_differs_from_rule', '-')}/{r.get('table_states_seen', '-')}")
+              f"{r.get('table_differs_from_rule', '-')}/{r.get('table_states_seen', '-')}",
+              flush=True)
     n = len(rows)
     for side in ("rule", "learned"):
         print(f"{side:8s}: reached {sum(r[side]['outcome'] == 'reached' for r in rows)}/{n}, "
