@@ -91,6 +91,31 @@ def _write_phase(folder: Path, run: ApproachRun, phase: str, episodes: int,
     write_plots(run.records, folder, f"approach ({phase})")
 
 
+def _approach(world: ApproachWorld, config: Config, task: ApproachTask, store: LookupStore,
+              say, progress):
+    """The walk's approach from the hand-over: (result, the walk's run, the learning run or
+    None, run.json's approach keys, the store key)."""
+    seen = world.first_sighting()
+    if not world.handed_over or seen is None:  # it fell or lost the ball before
+        return world.prefix_result(), None, None, {"approach": "none"}, None
+    seed = config.run.seed
+    scenario = scenario_key(seen, config.vision.scenario_grid_m)
+    key = Key(scenario, TASK, LEG, task_fingerprint(config, task))
+    t0 = time.perf_counter()
+    table = stored_table(store, key, task, task.episodes, seed)
+    approach, learned = ("reused" if table is not None else "learned"), None
+    if table is None:
+        say(f"approach: scenario {scenario} has no stored table for seed {seed}; "
+            f"learning it ({task.episodes} episodes on the physics robot)")
+        learned = run_phase(world, config, task, task.episodes, "learning", progress=progress)
+        table = learned.table
+    seconds = time.perf_counter() - t0
+    say(f"approach: {approach} the table of scenario {scenario} in {seconds:.1f} s")
+    walked = run_phase(world, config, task, 1, "execution", table)
+    story = _story(learned, approach, scenario, task.episodes, seconds, task, walked)
+    return walked.episodes[0].result, walked, learned, story, key
+
+
 def run_approach_walk(config: Config, req, xy, say, progress=None,
                       task: ApproachTask | None = None) -> tuple[Path, dict]:
     """The free walk with its approach from the store or learned first; (folder, run.json)."""
@@ -110,30 +135,13 @@ def run_approach_walk(config: Config, req, xy, say, progress=None,
             "stop_aim_m": config.free.stop_aim_m, "aids": aids(config),
             "ranging": config.vision.ranging}
     say(f"free walk (robot {w.robot}, no guide): looking for the ball")
-    learned = None
     with ApproachWorld(config, xy, load_reference(config.vision), task) as world:
-        seen = world.first_sighting()
-        if not world.handed_over or seen is None:
-            result, walked, story = world.prefix_result(), None, {"approach": "none"}
-        else:
-            scenario = scenario_key(seen, config.vision.scenario_grid_m)
-            key = Key(scenario, TASK, LEG, task_fingerprint(config, task))
-            t0 = time.perf_counter()
-            table = stored_table(store, key, task, task.episodes, seed)
-            approach = "reused" if table is not None else "learned"
-            if table is None:
-                say(f"approach: scenario {scenario} has no stored table for seed {seed}; "
-                    f"learning it ({task.episodes} episodes on the physics robot)")
-                learned = run_phase(world, config, task, task.episodes, "learning",
-                                    progress=progress)
-                table = learned.table
-            seconds = time.perf_counter() - t0
-            say(f"approach: {approach} the table of scenario {scenario} in {seconds:.1f} s")
-            walked = run_phase(world, config, task, 1, "execution", table)
-            result = walked.episodes[0].result
-            story = _story(learned, approach, scenario, task.episodes, seconds, task, walked)
-            info["phase"] = "learning" if learned else "execution"
-    timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
+        result, walked, learned, story, key = _approach(world, config, task, store, say,
+                                                        progress)
+    info["phase"] = "none" if walked is None else "learning" if learned else "execution"
+    lookup_s = story.get("approach_learning_s", 0.0)  # the walk's wall time leaves it out
+    timings["walk_s"], timings["simulated_s"] = result.wall_s - lookup_s, result.sim_s
+    timings["approach_s"] = lookup_s
     info.update(result_info(result), **story)
     with atomic_dir(folder) as tmp:
         t0 = time.perf_counter()
