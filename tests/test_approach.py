@@ -163,6 +163,7 @@ def test_same_seed_same_table_and_same_walk(learned, tmp_path):
     (["learn", "--task", "approach", "--strides", "2"], "needs --ball"),
     (["learn", "--task", "elbow", "--ball", "1", "0"], "--task must be"),
     (["learn", "--strides", "2"], "--joint"),
+    (["learn", "--task", "approach", "--joint", "hip", "--ball", "1", "0"], "drop --joint"),
 ])
 def test_bad_asks_are_one_line_and_exit_2(cli, tmp_path, args, message):
     code, _, err = cli(*args, "--results", tmp_path)

@@ -74,11 +74,14 @@ def _run_phase(phase: str, joint: str, strides: int, quiet: bool, config: Path |
 
 @app.command(short_help="Learning phase: Q-learn a joint, store its table.")
 def learn(
-    joint: Joint = None,
+    joint: Annotated[str | None, typer.Option(
+        "--joint", "-j", metavar="JOINT", show_default=False,
+        help="Joint: hip, knee or ankle (any joint named in the config), or all (hip, knee, "
+        "ankle of one leg, then the other) [required] with --task joint.")] = None,
     task: Annotated[str, opt(
         "joint (a joint's table, the thesis's task; needs --joint) or approach (the approach "
         "to the ball on the free walker biped12: each step's length and the stop, learned on "
-        "the physics robot; --ball names the scenario).", "TASK")] = "joint",
+        "the physics robot; --ball names the scenario) [default: joint].", "TASK")] = "joint",
     strides: Strides = 200,
     seed: Seed = None,
     config: ConfigFile = None,
@@ -90,8 +93,14 @@ def learn(
     rotation: Rotation = 0.0,
     quiet: Quiet = False,
 ) -> None:
-    """Learning phase: Q-learning from the first grid state, then store the lookup table."""
+    """Learning phase: Q-learning from the first grid state, then store the lookup table
+    (``--task approach``: the approach to the ball on the free walker, issue 17)."""
     if task != "joint":
+        if joint is not None or scenario is not None or backend is not None:
+            from biped_cli.errors import ConfigError
+
+            raise ConfigError("--task approach learns on the free walker's physics, for the "
+                              "scenario --ball names: drop --joint, --scenario and --backend")
         _learn_approach(task, strides, quiet, config, results, store, ball, seed)
         return
     if joint is None:
