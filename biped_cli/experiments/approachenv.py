@@ -36,8 +36,8 @@ from biped_cli.errors import ConfigError
 from biped_cli.experiments.detection import load_reference
 from biped_cli.learning.approach import ApproachTask
 from biped_cli.locomotion.approach import ApproachPolicy, ApproachWorld, ended
-from biped_cli.locomotion.protocol import MOVED_M
 from biped_cli.locomotion.freesense import tilt
+from biped_cli.locomotion.protocol import MOVED_M
 
 STOP_BELOW_M = 0.03  # the continuous variant: a step shorter than this is the stop
 CONTACT_N = 20.0  # a sole carrying more than this (N) is in contact
