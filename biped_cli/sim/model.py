@@ -26,6 +26,8 @@ REQUIRED_LINKS = ("left_foot", "right_foot", "camera_link")
 
 def other_side(side: str) -> str:
     """The other leg's side: ``"right"`` for ``"left"`` and the reverse."""
+    if side not in OTHER:
+        raise ValueError(f"side must be one of {', '.join(SIDES)}, got {side!r}")
     return OTHER[side]
 
 
