@@ -57,7 +57,7 @@ reproduce-walk: $(STAMP)
 ## walk-gif: regenerate docs/walk.gif (a walk to the ball at 1.5 m and the kick)
 walk-gif: $(STAMP)
 	rm -rf build/walk-gif
-	$(BIN)/biped walk --ball 1.5 0 --kick --results build/walk-gif -q
+	$(BIN)/biped walk --robot thesis10 --ball 1.5 0 --kick --results build/walk-gif -q
 	cp build/walk-gif/walk-tables-sagittal-*/walk.gif docs/walk.gif
 
 ## baseline: regenerate the CI regression baseline (tests/baseline.json) on purpose

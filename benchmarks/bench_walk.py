@@ -48,7 +48,7 @@ def _timed(owner, name: str, label: str) -> None:
 
 
 def main() -> None:
-    cfg = resolve(None)
+    cfg = resolve(None, {"walk": {"robot": "thesis10"}})  # the guided thesis walk
     _timed(walkworld.WalkWorld, "render_side", "side view (walk.gif)")
     _timed(scene.SceneRenderer, "render", "camera render")
     _timed(features, "detect", "ball detection")

@@ -22,7 +22,8 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--trajectory", default="tables")
     args = ap.parse_args()
-    cfg = resolve(None, {"walk": {"kick": True, "trajectory": args.trajectory, "gif_fps": 0}})
+    cfg = resolve(None, {"walk": {"robot": "thesis10", "kick": True,
+                                  "trajectory": args.trajectory, "gif_fps": 0}})
     tmp = Path(tempfile.mkdtemp())
     print("| ball x (m) | y (m) | outcome | stop gap (m) | kick touched | fell | ball rolled (m) "
           "| still rolling |")

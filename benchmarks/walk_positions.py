@@ -138,7 +138,8 @@ def main() -> None:
     args = parser.parse_args()
     kind = args.grid or ("held-out" if args.mode == "mission" else "benchmark")
     aims = {} if args.aim is None else {"stop_aim_tables_m": args.aim, "stop_aim_gait_m": args.aim}
-    base = resolve(None, {"run": {"scenario": "bench"}, "walk": {**aims, "gif_fps": 0}})
+    walk = {**aims, "gif_fps": 0, "robot": "thesis10"}  # the guided thesis walk
+    base = resolve(None, {"run": {"scenario": "bench"}, "walk": walk})
     positions = grid(kind, base.vision.ball_radius_m, args.offset, args.seed, base.walk)
     positions = [positions[int(k)] for k in np.linspace(0, 19, min(args.positions, 20))]
     what = ("the whole mission with vision" if args.mode == "mission" else

@@ -86,8 +86,8 @@ def learned(tmp_path_factory):
     res = tmp_path_factory.mktemp("approach")
     assert main(["learn", "--task", "approach", "--ball", *BALL, "--strides", EPISODES,
                  "--results", str(res), "-q"]) == 0
-    code = main(["walk", "--robot", "biped12", "--ball", *BALL, "--approach-episodes",
-                 EPISODES, "--results", str(res), "-q"])
+    code = main(["walk", "--robot", "biped12", "--ball", *BALL, "--approach", "learned",
+                 "--approach-episodes", EPISODES, "--results", str(res), "-q"])
     (learn_dir,) = res.glob("learn-approach-*")
     (walk_dir,) = res.glob("walk-biped12-none-approach-*")
     return res, learn_dir, code, json.loads((walk_dir / "run.json").read_text()), walk_dir
@@ -130,8 +130,8 @@ def test_same_seed_same_table_and_same_walk(learned, tmp_path):
     from biped_cli.cli.main import main
 
     res, learn_dir, _, reused, _ = learned
-    main(["walk", "--robot", "biped12", "--ball", *BALL, "--approach-episodes", EPISODES,
-          "--results", str(tmp_path), "-q"])
+    main(["walk", "--robot", "biped12", "--ball", *BALL, "--approach", "learned",
+          "--approach-episodes", EPISODES, "--results", str(tmp_path), "-q"])
     (folder,) = tmp_path.glob("walk-biped12-none-approach-*")
     info = json.loads((folder / "run.json").read_text())
     assert info["approach"] == "learned" and info["phase"] == "learning"
@@ -155,7 +155,8 @@ def test_same_seed_same_table_and_same_walk(learned, tmp_path):
 
 
 @pytest.mark.parametrize("args, message", [
-    (["walk", "--ball", "1.5", "0", "--approach", "rule"], "--robot biped12"),
+    (["walk", "--robot", "thesis10", "--ball", "1.5", "0", "--approach", "rule"],
+     "--robot biped12"),
     (["walk", "--robot", "biped12", "--ball", "1.5", "0", "--approach", "maybe"],
      "--approach must be"),
     (["walk", "--robot", "biped12", "--ball", "1.5", "0", "--approach", "learned", "--push",

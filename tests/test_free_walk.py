@@ -96,7 +96,8 @@ def test_a_hard_push_is_recorded_and_topples_it(cli, tmp_path):
 
 
 def test_push_and_guide_need_the_right_robot(cli, tmp_path):
-    code, _, err = cli("walk", "--ball", "1.5", "0", "--push", "5", "--results", tmp_path)
+    code, _, err = cli("walk", "--robot", "thesis10",
+                       "--ball", "1.5", "0", "--push", "5", "--results", tmp_path)
     assert code == 2 and "--robot biped12" in err
     code, _, err = _walk(cli, tmp_path, "--ball", "1.5", "0", "--guide", "sagittal")
     assert code == 2 and "biped12 balances itself" in err

@@ -39,7 +39,7 @@ def test_an_argument_that_is_not_utf8_is_refused_up_front(tmp_path, cli, monkeyp
     bad = os.fsdecode(b"bad\xff")  # what Python makes of such bytes in argv
     for args in ((*LEARN, "--results", bad), (*LEARN, "--store", bad + ".sqlite"),
                  ("detect", "--results", bad),
-                 ("walk", "--ball", "1.5", "0", "--results", bad)):
+                 ("walk", "--robot", "thesis10", "--ball", "1.5", "0", "--results", bad)):
         code, out, err = cli(*args)
         assert code == 2, err
         assert "argument b'bad\\xff" in err and "is not valid UTF-8 text" in err

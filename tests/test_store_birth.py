@@ -174,7 +174,7 @@ def test_commands_say_busy_with_exit_6(tmp_path, cli, monkeypatch, command):
     holder = _hold_lock(path)
     monkeypatch.setattr(storefile, "BUSY_TIMEOUT_S", 0.2)
     args = {"learn": HIP, "execute": ("execute", *HIP[1:]),
-            "walk": ("walk", "--ball", "1.5", "0", "-q")}[command]
+            "walk": ("walk", "--robot", "thesis10", "--ball", "1.5", "0", "-q")}[command]
     try:
         code, _, err = cli(*args, "--results", tmp_path / "r", "--store", path)
     finally:

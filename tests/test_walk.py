@@ -56,7 +56,8 @@ def test_tables_give_the_state_chain_and_are_reused(config, tmp_path):
 
 
 def _walk(cli, tmp_path, *extra):
-    return cli("walk", "--ball", "1.1", "0", "--results", tmp_path, "-q", *extra)
+    return cli("walk", "--robot", "thesis10",
+               "--ball", "1.1", "0", "--results", tmp_path, "-q", *extra)
 
 
 def test_walk_reaches_the_ball_and_writes_its_folder(cli, tmp_path):
@@ -70,7 +71,8 @@ def test_walk_reaches_the_ball_and_writes_its_folder(cli, tmp_path):
     for name in ("Walk.xlsx", "ticks.csv", "walk_progress.png", "walk_joints.png",
                  "walk_footprints.png", "walk.gif", "config.yaml", "command.txt"):
         assert (folder / name).is_file()
-    assert (folder / "command.txt").read_text().startswith("biped walk --ball 1.1 0")
+    command = (folder / "command.txt").read_text()
+    assert command.startswith("biped walk --robot thesis10 --ball 1.1 0")
     with Image.open(folder / "walk.gif") as gif:
         assert gif.n_frames > 10 and gif.size[0] >= 640 and gif.size[0] > gif.size[1]
     # the ball per tick (truth), the conventions and the aids stated in run.json (issue 20)
@@ -112,14 +114,14 @@ def test_walk_reaches_the_ball_and_writes_its_folder(cli, tmp_path):
 
 @pytest.mark.parametrize("ball", [("nan", "0"), ("0.1", "0")])
 def test_bad_ball_is_one_line_and_no_folder(cli, tmp_path, ball):
-    code, _, err = cli("walk", "--ball", *ball, "--results", tmp_path, "-q")
+    code, _, err = cli("walk", "--robot", "thesis10", "--ball", *ball, "--results", tmp_path, "-q")
     assert code == 2 and err.count("\n") == 1 and "error" in err
     assert not list(tmp_path.glob("walk-*"))
 
 
 @pytest.mark.parametrize("ball", [("-1.5", "0"), ("6", "0")])
 def test_unreachable_ball_exit_code(cli, tmp_path, ball):
-    code, _, err = cli("walk", "--ball", *ball, "--results", tmp_path, "-q")
+    code, _, err = cli("walk", "--robot", "thesis10", "--ball", *ball, "--results", tmp_path, "-q")
     assert code == 22 and err.count("\n") == 1, err
     (folder,) = tmp_path.glob("walk-*")
     assert json.loads((folder / "run.json").read_text())["outcome"] == "unreachable"
@@ -175,13 +177,15 @@ def test_a_ball_missed_twice_in_view_is_lost_and_the_robot_stops(config):
 GRID = [(0.8, -0.1), (1.35, 0.1), (1.9, 0.0), (2.45, -0.05), (3.0, 0.05)]
 
 
-def test_the_controller_aimed_at_the_true_ball_reaches_every_ball_of_a_grid(config, tmp_path):
+def test_the_controller_aimed_at_the_true_ball_reaches_every_ball_of_a_grid(tmp_path):
     """A controller test, not the mission: issue 9's bar on a small grid (toe to ball surface
     0.8-3.0 m, up to 0.1 m aside, the tables trajectory, aiming at the true ball): every walk
     reached, no fall, the stop gap inside walk.stop_band_m, the ball never touched."""
+    from biped_cli.config import resolve
     from biped_cli.experiments.walk import reference
     from biped_cli.locomotion.walking import walk
 
+    config = resolve(None, {"run": {"backend": "grid"}, "walk": {"robot": "thesis10"}})
     assert config.walk.trajectory == "tables"
     ref, slip, _ = reference(config, tmp_path / "lookup.sqlite")
     lo, hi = config.walk.stop_band_m
@@ -198,7 +202,8 @@ def test_the_controller_aimed_at_the_true_ball_reaches_every_ball_of_a_grid(conf
 def test_a_walk_that_pushes_the_ball_is_missed_not_reached(cli, tmp_path):
     """The continuous gait's swing reaches past its landing point: at this ball it pushes the
     ball away before the stop. The robot stands, but it has not stopped in front of the ball."""
-    code, _, err = cli("walk", "--ball", "1.99", "0.05", "--trajectory", "gait",
+    code, _, err = cli("walk", "--robot", "thesis10",
+                       "--ball", "1.99", "0.05", "--trajectory", "gait",
                        "--results", tmp_path, "-q")
     assert code == 23 and err.count("\n") == 1 and "pushed" in err, err
     (folder,) = tmp_path.glob("walk-gait-*")

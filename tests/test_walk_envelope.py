@@ -16,7 +16,8 @@ NO_FILM = "walk:\n  gif_fps: 0\n"
 def _walk(cli, tmp_path, x, y="0"):
     cfg = tmp_path / "no-film.yaml"
     cfg.write_text(NO_FILM)
-    return cli("walk", "--ball", str(x), str(y), "--results", tmp_path / "r", "--config", cfg,
+    return cli("walk", "--robot", "thesis10",
+               "--ball", str(x), str(y), "--results", tmp_path / "r", "--config", cfg,
                "-q")
 
 

@@ -12,7 +12,8 @@ FILES = ("Walk.xlsx", "ticks.csv", "walk_progress.png", "walk_joints.png",
 
 
 def test_without_the_guide_the_robot_falls_and_says_after_how_many_steps(cli, tmp_path):
-    code, out, err = cli("walk", "--ball", "1.5", "0", "--guide", "none", "--results", tmp_path)
+    code, out, err = cli("walk", "--robot", "thesis10",
+                         "--ball", "1.5", "0", "--guide", "none", "--results", tmp_path)
     assert code == 20, err
     (folder,) = tmp_path.glob("walk-tables-none-*")
     assert all((folder / name).is_file() for name in FILES)  # complete, whatever the outcome
@@ -28,7 +29,8 @@ def test_without_the_guide_the_robot_falls_and_says_after_how_many_steps(cli, tm
 
 
 def test_kick_after_a_reached_stop_rolls_the_ball(cli, tmp_path):
-    code, out, err = cli("walk", "--ball", "1.1", "0", "--kick", "--results", tmp_path)
+    code, out, err = cli("walk", "--robot", "thesis10",
+                         "--ball", "1.1", "0", "--kick", "--results", tmp_path)
     assert code == 0, err
     (folder,) = tmp_path.glob("walk-tables-sagittal-*")
     info = json.loads((folder / "run.json").read_text())

@@ -74,7 +74,7 @@ def test_range_texts_keep_the_configs_style():
     assert Range(0, 10, lo_open=True).text(False) == "in (0, 10]"
 
 
-WALK = ("walk", "--ball", "1.5", "0", "-q")
+WALK = ("walk", "--robot", "thesis10", "--ball", "1.5", "0", "-q")
 
 #: YAML -> what the one-line message must say; each is refused before anything is written
 BAD = {
@@ -112,14 +112,16 @@ def test_a_bad_walk_setting_is_refused_before_any_work(tmp_path, cli, yaml_text)
 def test_a_ball_beyond_any_walk_is_unreachable_and_writes_nothing(tmp_path, cli):
     results = tmp_path / "results"
     for ball in (("1e250", "0"), ("0", "-1e250"), ("101", "0")):
-        code, _, err = cli("walk", "--ball", *ball, "-q", "--results", results)
+        code, _, err = cli("walk", "--robot", "thesis10",
+                           "--ball", *ball, "-q", "--results", results)
         assert code == 22, err
         assert "beyond any walk (at most 100 m" in err and len(err.splitlines()) == 1, err
         assert not results.exists()
 
 
 def test_a_ball_level_with_the_robot_is_beside_it(tmp_path, cli):
-    code, _, err = cli("walk", "--ball", "0", "1.0", "-q", "--results", tmp_path / "r")
+    code, _, err = cli("walk", "--robot", "thesis10",
+                       "--ball", "0", "1.0", "-q", "--results", tmp_path / "r")
     assert code == 22, err
     assert "the ball is beside the robot" in err and "behind" not in err
 

@@ -18,25 +18,31 @@ def test_the_grid_is_documented_and_no_two_walks_share_a_folder(config):
     assert all(abs(y) <= 0.1 for _, y in grid)
     tasks = plan(config, SweepOptions(results=Path("r"), seeds=3, study="walk"))
     specs = [s for t in tasks for s in t]
-    assert len(tasks) == 60 and len(specs) == 120  # 20 positions x 3 seeds, x 2 trajectories
-    assert len({s.folder for s in specs}) == 120
+    # 20 positions x 3 seeds, x (2 trajectories of the thesis robot + the free walk)
+    assert len(tasks) == 60 and len(specs) == 180
+    assert len({s.folder for s in specs}) == 180
     assert len({s.store for s in specs}) == 60  # one store per task: no shared SQLite file
-    assert {s.config.walk.trajectory for s in specs} == {"tables", "gait"}
+    thesis = [s for s in specs if not s.free]
+    assert {s.config.walk.trajectory for s in thesis} == {"tables", "gait"}
+    assert {s.config.walk.robot for s in thesis} == {"thesis10"}
+    assert {s.config.walk.guide_mode for s in thesis} == {"sagittal"}
     assert {s.folder.parent.name for s in specs} == {"seed-00", "seed-01", "seed-02"}
     # thesis + forgetting only: the walks are a study of their own
     assert not [s for t in plan(config, SweepOptions(seeds=1)) for s in t if s.phase == "walk"]
 
 
-def test_with_biped12_the_study_plans_free_walks_through_the_same_walk(config):
+def test_the_study_walks_both_robots_whatever_the_configs_robot(config):
     import dataclasses
 
-    free = dataclasses.replace(config, walk=dataclasses.replace(config.walk, robot="biped12"))
-    tasks = plan(free, SweepOptions(results=Path("r"), seeds=2, study="walk", walk_positions=3))
-    specs = [s for t in tasks for s in t]
-    assert len(tasks) == len(specs) == 6  # 3 positions x 2 seeds, one free walk each
-    assert all(s.free and s.folder.name.startswith("walk-biped12-none-") for s in specs)
-    assert all(s.outputs == (s.folder,) for s in specs)  # no sighting folder: it looks itself
-    assert len({s.folder for s in specs}) == 6
+    for robot in ("biped12", "thesis10"):
+        asked = dataclasses.replace(config, walk=dataclasses.replace(config.walk, robot=robot))
+        tasks = plan(asked, SweepOptions(results=Path("r"), seeds=2, study="walk",
+                                         walk_positions=3))
+        free = [s for t in tasks for s in t if s.free]
+        assert len(tasks) == len(free) == 6  # 3 positions x 2 seeds, one free walk each
+        assert all(s.folder.name.startswith("walk-biped12-none-") for s in free)
+        assert all(s.outputs == (s.folder,) for s in free)  # no sighting: it looks itself
+        assert all(t[-1].free and not any(s.free for s in t[:-1]) for t in tasks)
 
 
 def test_a_small_walk_study_runs_resumes_and_is_reported(cli, tmp_path):
@@ -44,16 +50,17 @@ def test_a_small_walk_study_runs_resumes_and_is_reported(cli, tmp_path):
             "--no-report", "--results", tmp_path)
     code, out, err = cli(*args)
     assert code == 0, err
-    assert "4 runs: 4 ran, 0 already complete" in out
+    assert "6 runs: 6 ran, 0 already complete" in out
     walks = sorted(tmp_path.glob("seed-00/walk-*/run.json"))
-    assert len(walks) == 4
+    assert len(walks) == 6
     infos = [json.loads(p.read_text()) for p in walks]
-    assert sorted(i["trajectory"] for i in infos) == ["gait", "gait", "tables", "tables"]
+    assert sorted(i["trajectory"] for i in infos) == ["free walker"] * 2 + ["gait"] * 2 + [
+        "tables"] * 2
     assert all(i["outcome"] == "reached" and i["falls"] == 0 for i in infos)
     assert len({tuple(i["ball_xy_m"]) for i in infos}) == 2
     code, out, err = cli(*args)  # resume: everything is complete
     assert code == 0, err
-    assert "4 runs: 0 ran, 4 already complete" in out
+    assert "6 runs: 0 ran, 6 already complete" in out
     code, out, err = cli("report", "--results", tmp_path)
     assert code == 0, err
     md = (tmp_path / "report" / "report.md").read_text()

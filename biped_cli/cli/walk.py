@@ -61,17 +61,19 @@ def walk(
     approach: Annotated[str | None, opt(
         "biped12: learned (the scenario's approach table from the store, learned first when "
         "absent: Q-learning of each step's length and the stop on the physics robot) or rule "
-        "(the hand rule, the ablation) [default: learned].", "HOW")] = None,
+        "(the hand rule) [default: rule, which reached more balls].", "HOW")] = None,
     approach_episodes: Annotated[int | None, opt(
         "biped12: learning episodes of a new approach table [default: 60].", "N", min=1,
         max=2000)] = None,
     quiet: Quiet = False,
 ) -> None:
-    """Walk to the ball it sees on the learned tables, and stop.
+    """Walk to the ball it sees, and stop in front of it.
 
-    See the ball with the torso camera, reuse or learn the tables of that scenario, walk to it
-    on the gait built from them (re-localizing it at every touchdown) and stop in front of
-    it (thesis 8.1 step 8). Exit codes: 0 reached, 20 fell, 21 ball lost, 22 unreachable,
+    The default robot, biped12 (beyond the thesis), balances itself: it looks, turns toward
+    the ball (searching for it if it is not in view), walks and stops facing it. --robot
+    thesis10 is the thesis's walk on the sagittal guide: it reuses or learns the tables of the
+    scenario and walks on the gait built from them. Both re-localize the ball at every
+    touchdown (thesis 8.1 step 8). Exit codes: 0 reached, 20 fell, 21 ball lost, 22 unreachable,
     23 missed (stopped outside the band, or the ball was pushed).
     """
     from biped_cli.cli.app import _command_line
@@ -82,7 +84,7 @@ def walk(
     cfg = resolve(config, {"run": {"seed": seed},
                            "walk": {"robot": robot, "guide": guide, "trajectory": trajectory,
                                     "kick": kick}})
-    how = approach_of(cfg, approach, push)
+    how = approach_of(cfg, approach)
     req = WalkRequest(tuple(ball), results, store or results / "lookup.sqlite", _command_line(),
                       push, how, approach_episodes)
     with progress_bar(approach_episodes or 60, "approach learning", quiet,

@@ -7,16 +7,18 @@ evenly 0.8-3.0 m (the ball's centre rounded to the cm), laterals -0.1, -0.05, 0,
 here the camera sees it).
 Nearest first, so ``--walk-positions N`` takes the N nearest.
 
-One task per (seed, position): the walk on the tables' strides, then the one on the
-continuous gait. Each task owns its lookup store (``seed-NN/lookup-walk-x<X>-y<Y>.sqlite``),
-where the tables walk learns its segment tables (grid backend, about half a second) or finds
-them. Folders: ``seed-NN/walk-<trajectory>-<guide>-x<X>-y<Y>-s<seed>-<hash>`` and the
-sighting's ``seed-NN/detect-ball-...``: seed, trajectory and position are in every name, so
-no two walks share a folder. A walk whose folder exists is complete (it appears whole).
+One task per (seed, position): the thesis robot's walk on the tables' gait, then the one on
+the continuous gait (both ``walk.robot`` thesis10 on the sagittal guide: chapter 8 as the
+thesis has it), then the free walk of biped12 beside them (beyond the thesis), whatever
+``walk.robot`` the config names. Each task owns its lookup store
+(``seed-NN/lookup-walk-x<X>-y<Y>.sqlite``), where the tables walk learns its segment tables
+(grid backend, about half a second) or finds them. Folders:
+``seed-NN/walk-<trajectory>-<guide>-x<X>-y<Y>-s<seed>-<hash>`` and the sighting's
+``seed-NN/detect-ball-...``: seed, trajectory and position are in every name, so no two walks share
+a folder. A walk whose folder exists is complete (it appears whole).
 
-With ``walk.robot: biped12`` in the config, the study plans free walks instead (beyond the
-thesis; one per seed and position, no tables, no sighting folder: the free walker looks for
-itself), named as ``biped walk --robot biped12`` names them. Both kinds go through the same
+The free walk has no tables and no sighting folder (the free walker looks for itself) and is
+named as ``biped walk --robot biped12`` names it. Both robots' walks go through the same
 ``experiments.walk.run_walk`` and are read back only from their run.json.
 """
 
@@ -92,22 +94,24 @@ class WalkSpec:
         run_walk(self.config, req)
 
 
-def _with(config: Config, trajectory: str) -> Config:
-    if trajectory != FREE:
-        walk = dataclasses.replace(config.walk, trajectory=trajectory)
-        config = dataclasses.replace(config, walk=walk)
-    config = validate(config)
+def _with(config: Config, kind: str) -> Config:
+    """The config of one kind of walk: a thesis trajectory on thesis10, or the free walk."""
+    if kind == FREE:
+        walk = dataclasses.replace(config.walk, robot="biped12", guide="auto", kick=False,
+                                   trajectory="tables")
+    else:
+        walk = dataclasses.replace(config.walk, robot="thesis10", trajectory=kind)
+    config = validate(dataclasses.replace(config, walk=walk))
     check_walk_size(config)  # before the sweep starts, as `biped walk` does before it walks
     return config
 
 
 def walk_tasks(seeded: list[tuple[Config, Path]], n_positions: int | None = None,
-               trajectories: tuple[str, ...] = TRAJECTORIES) -> list[tuple[WalkSpec, ...]]:
+               kinds: tuple[str, ...] = (*TRAJECTORIES, FREE)) -> list[tuple[WalkSpec, ...]]:
     """One task per (seed, position) of ``seeded`` (each seed's config and its folder): the
-    thesis walk on each of ``trajectories``, or with ``walk.robot: biped12`` one free walk."""
+    thesis robot's walk on each trajectory of ``kinds``, and the free walk if it is one."""
     tasks = []
     for config, where in seeded:
-        kinds = (FREE,) if config.walk.robot == "biped12" else trajectories
         for x, y in positions(config.vision.ball_radius_m, n_positions):
             store = where / f"lookup-walk-x{x:.2f}-y{y:.2f}.sqlite"
             tasks.append(tuple(WalkSpec(_with(config, kind), (x, y), where, store)
