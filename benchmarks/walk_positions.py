@@ -128,7 +128,7 @@ def main() -> None:
     parser.add_argument("--offset", type=float, default=0.0,
                         help="benchmark grid: shift every distance by this (m)")
     parser.add_argument("--aim", type=float, default=None,
-                        help="the stop's aim (m): walk.stop_aim_tables_m / stop_aim_gait_m")
+                        help="the stop's aim (m), both trajectories: walk.stop_aim_m")
     parser.add_argument("--trajectory", choices=("tables", "gait", "both"), default="both")
     parser.add_argument("--positions", type=int, default=20,
                         help="walk N of the 20 positions, evenly spread over the grid")
@@ -137,7 +137,7 @@ def main() -> None:
                         + ", ".join(TERMS))
     args = parser.parse_args()
     kind = args.grid or ("held-out" if args.mode == "mission" else "benchmark")
-    aims = {} if args.aim is None else {"stop_aim_tables_m": args.aim, "stop_aim_gait_m": args.aim}
+    aims = {} if args.aim is None else {"stop_aim_m": {"tables": args.aim, "gait": args.aim}}
     base = resolve(None, {"run": {"scenario": "bench"}, "walk": {**aims, "gif_fps": 0}})
     positions = grid(kind, base.vision.ball_radius_m, args.offset, args.seed, base.walk)
     positions = [positions[int(k)] for k in np.linspace(0, 19, min(args.positions, 20))]

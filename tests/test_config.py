@@ -96,3 +96,13 @@ def test_not_yaml(tmp_path):
 def test_missing_file(tmp_path):
     with pytest.raises(ConfigError, match="does not exist"):
         resolve(tmp_path / "nope.yaml")
+
+
+def test_a_per_trajectory_setting_is_one_mapping_layered_key_by_key(tmp_path):
+    (tmp_path / "c.yaml").write_text("walk:\n  stop_aim_m: {gait: 0.2}\n")
+    cfg = resolve(tmp_path / "c.yaml", {"walk": {"trajectory": "gait"}})
+    assert (cfg.walk.stop_aim_m.tables, cfg.walk.stop_aim_m.gait) == (0.16, 0.2)
+    assert cfg.walk.aim_gap_m == 0.2
+    assert "stop_aim_m: {tables: 0.16, gait: 0.2}" in dump_yaml(cfg)
+    with pytest.raises(ConfigError, match=r"walk.odo_slip_m.tables must be in \[-0.1, 0.1\]"):
+        resolve(None, {"walk": {"odo_slip_m": {"tables": -1}}})

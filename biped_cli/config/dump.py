@@ -8,6 +8,7 @@ from typing import Any
 import yaml
 
 from biped_cli.config.schema import Config, to_dict
+from biped_cli.config.walk import PerTrajectory
 
 
 def dump_yaml(cfg: Config) -> str:
@@ -21,7 +22,10 @@ def dump_yaml(cfg: Config) -> str:
             note = f.metadata.get("help", "")
             src = f.metadata.get("source")
             comment = f"  # {note} [{src}]" if src else (f"  # {note}" if note else "")
-            if dataclasses.is_dataclass(value):
+            if isinstance(value, PerTrajectory):
+                flow = yaml.safe_dump(to_dict(value), default_flow_style=True, sort_keys=False)
+                lines.append(f"{pad}{f.name}: {flow.strip()}{comment}")  # a mapping of numbers
+            elif dataclasses.is_dataclass(value):
                 empty = " {}" if not dataclasses.fields(value) else ""
                 lines.append(f"{pad}{f.name}:{empty}{comment}")
                 emit(value, indent + 1)

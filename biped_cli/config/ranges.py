@@ -3,7 +3,8 @@
 ``ranged(default, help, source, lo=..., hi=...)`` (or ``choices=...``) declares a field and its
 range in one place; ``check_ranges`` is the one validator that reads them, for every field of a
 section, with messages in the configuration's style (``walk.period_s must be in (0, 10], got
--1``). A tuple field's range holds for each of its items.
+-1``). A tuple field's range holds for each of its items, a mapping's (a small frozen
+dataclass of numbers, such as ``walk.stop_aim_m: {tables: .., gait: ..}``) for each of its values.
 """
 
 from __future__ import annotations
@@ -71,6 +72,11 @@ def check_ranges(section: str, settings: Any) -> list[str]:
         if choices is not None and value not in choices:
             problems.append(f"{where} must be {_choices_text(choices)}, got {value!r}")
         if rng is None:
+            continue
+        if dataclasses.is_dataclass(value):  # a mapping: each value, named by its key
+            items = {k.name: getattr(value, k.name) for k in dataclasses.fields(value)}
+            problems += [f"{where}.{k} must be {rng.text(isinstance(v, int))}, got {v}"
+                         for k, v in items.items() if not rng.holds(v)]
             continue
         items = value if isinstance(value, tuple) else (value,)
         whole = all(isinstance(v, int) for v in items)

@@ -30,6 +30,19 @@ ROBOT_GUIDE = {"thesis10": "sagittal", "biped12": "none"}
 OPEN = {"lo_open": True}  # a range whose low end is excluded: > lo
 
 
+@dataclass(frozen=True)
+class PerTrajectory:
+    """One number per trajectory, ``{tables: .., gait: ..}`` in YAML; its field's range holds
+    for each (``config.ranges.check_ranges``)."""
+
+    tables: float
+    gait: float
+
+    def of(self, trajectory: str) -> float:
+        """The number for ``trajectory`` (tables or gait)."""
+        return self.tables if trajectory == "tables" else self.gait
+
+
 def _f(default: Any, help: str, source: str = "our choice (measured, docs/walk.md)",
        **allowed: Any) -> Any:
     """A dataclass field with help text, where its default comes from, and its range
@@ -92,17 +105,13 @@ class WalkConfig:
                              lo=0, hi=MAX_PHASE_S)
     settle_speed_mps: float = _f(0.01, "still: torso speed below this (m/s)", lo=0, hi=1, **OPEN)
     max_walk_s: float = _f(60.0, "safety cap on walking time (s)", lo=0, hi=MAX_WALK_S, **OPEN)
-    odo_slip_tables_m: float = _f(0.0215, "odometry, tables trajectory: stance-foot slide "
-                                  "added to each FK step (m), calibrated once in simulation",
-                                  lo=-0.1, hi=0.1)
-    odo_slip_gait_m: float = _f(0.021, "odometry, gait trajectory: stance-foot slide added to "
-                                "each FK step (m), calibrated once in simulation", lo=-0.1, hi=0.1)
-    odo_slip_capped_tables_m: float = _f(-0.021, "odometry, tables trajectory: stance-foot "
-                                         "slide of a step whose swing hip the ball guard held "
-                                         "(m), calibrated once in simulation", lo=-0.1, hi=0.1)
-    odo_slip_capped_gait_m: float = _f(-0.0185, "odometry, gait trajectory: stance-foot slide of "
-                                       "a step whose swing hip the ball guard held (m), "
-                                       "calibrated once in simulation", lo=-0.1, hi=0.1)
+    odo_slip_m: PerTrajectory = _f(PerTrajectory(tables=0.0215, gait=0.021), "odometry, per "
+                                   "trajectory: stance-foot slide added to each FK step (m), "
+                                   "calibrated once in simulation", lo=-0.1, hi=0.1)
+    odo_slip_capped_m: PerTrajectory = _f(PerTrajectory(tables=-0.021, gait=-0.0185), "odometry, "
+                                          "per trajectory: stance-foot slide of a step whose "
+                                          "swing hip the ball guard held (m), calibrated once in "
+                                          "simulation", lo=-0.1, hi=0.1)
     stop_carry_m: float = _f(0.011, "how far the stop moves the leading toe (m), calibrated",
                              lo=-0.2, hi=0.2)
     swing_overshoot_m: float = _f(0.32, "ball guard: a swing's toe reaches this far past its "
@@ -154,14 +163,10 @@ class WalkConfig:
     gif_size_px: tuple[int, int] = _f((320, 240), "size of each of walk.gif's two panels (px)",
                                       "our choice: the film 640 px wide", lo=16, hi=MAX_GIF_PX)
 
-    stop_aim_tables_m: float = _f(
-        0.16, "tables trajectory: the gap (m) the stop decision aims for, the band's middle less "
-        "the stops' mean bias", "calibrated: 0.175 - 0.014 on the grid D + 0.03 (docs/walk.md)",
-                                  lo=0, hi=2)
-    stop_aim_gait_m: float = _f(
-        0.115, "gait trajectory: the gap (m) the stop decision aims for, the band's middle less "
-        "the stops' mean bias", "calibrated: 0.175 - 0.060 on the grid D + 0.03 (docs/walk.md)",
-                                lo=0, hi=2)
+    stop_aim_m: PerTrajectory = _f(
+        PerTrajectory(tables=0.16, gait=0.115), "per trajectory: the gap (m) the stop decision "
+        "aims for, the band's middle less the stops' mean bias", "calibrated: tables 0.175 - "
+        "0.014, gait 0.175 - 0.060 on the grid D + 0.03 (docs/walk.md)", lo=0, hi=2)
 
     def validate(self) -> list[str]:
         """Human-readable problems with these settings (empty when fine): every field's range
@@ -187,7 +192,7 @@ class WalkConfig:
     @property
     def aim_gap_m(self) -> float:
         """The gap the stop decision aims for (m), by trajectory."""
-        return self.stop_aim_tables_m if self.trajectory == "tables" else self.stop_aim_gait_m
+        return self.stop_aim_m.of(self.trajectory)
 
     @property
     def band_centre_m(self) -> float:

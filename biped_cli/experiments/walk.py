@@ -131,13 +131,13 @@ def reference(config: Config, store: Path) -> tuple[Reference, float, dict]:
     """The reference to walk, the odometry slip that goes with it, and the tables' story."""
     pattern = scaled(THESIS_GAIT, config.walk.period_s)
     if config.walk.trajectory == "gait":
-        return gait_reference(pattern), config.walk.odo_slip_gait_m, {"phase": "none"}
+        return gait_reference(pattern), config.walk.odo_slip_m.gait, {"phase": "none"}
     tables = obtain_tables(config, pattern, store)
     ref = Reference(pattern.period_s, table_curves(config, pattern, tables))
     story = {"phase": tables.phase, "learned": tables.learned, "reused": tables.reused,
              "seconds": tables.seconds, "count": len(tables.tables),
              "hand_quantised": tables.hand_quantised}
-    return ref, config.walk.odo_slip_tables_m, story
+    return ref, config.walk.odo_slip_m.tables, story
 
 
 def see(config: Config, req: WalkRequest, timings: dict) -> tuple[Config, dict]:

@@ -71,8 +71,7 @@ class WalkController:
         self.should_stop = should_stop
         self.target: float | None = None  # leading-toe x (m) the stop aims for (``aim``)
         self.contact = {s: ContactFilter(cfg.touchdown_force_n, cfg.touchdown_ticks) for s in SIDES}
-        capped = cfg.odo_slip_capped_tables_m if cfg.trajectory == "tables" else (
-            cfg.odo_slip_capped_gait_m)
+        capped = cfg.odo_slip_capped_m.of(cfg.trajectory)
         self.odo = Odometry(slip_m, geometry.ankle_to_toe_m, capped_slip_m=capped)
         self.stage, self.stage_t, self.phase = "stand", 0.0, 0.0
         self.step_index = 0  # next landing: even = left swing, odd = right swing
