@@ -40,6 +40,10 @@ class Balance:
     target, so the pelvis moves fore and aft to hold the ZMP (5.16). Damping: subtracts a
     term proportional to the torso's pitch rate, which kills the rocking of the body on the
     foot (5.15, u_c = u - k_d * theta_dot).
+
+    Not the walk's ``WalkController._balance``: this one holds a one-leg learning stance from
+    the simulator's CoM through one ankle; that one walks on the sensors' measured ZMP and
+    torso pitch through hips and ankles by load share (``walk.*`` gains, not ``physics.*``).
     """
 
     def __init__(self, sim: Simulator, support: str, physics: PhysicsConfig) -> None:

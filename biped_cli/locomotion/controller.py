@@ -173,7 +173,8 @@ class WalkController:
 
     def _balance(self, targets: dict, r: Readings, hip_w: float, ankle_w: float) -> dict:
         """Table 5.1: torso-pitch P through both hips, ZMP compensator through the stance
-        ankle(s) by load share."""
+        ankle(s) by load share. Not ``envs.physics.Balance`` (the one-leg learning stance, on
+        the simulator's CoM): this walks on the sensors' readings alone."""
         c, loads = self.cfg, r.loads
         zmp = loads.zmp_x()
         if zmp is not None:

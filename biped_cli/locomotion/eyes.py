@@ -23,9 +23,9 @@ import numpy as np
 
 from biped_cli.config import Config
 from biped_cli.locomotion import kinematics as kin
-from biped_cli.sim.scene import CameraPose, SceneRenderer, camera_matrices
+from biped_cli.sim.scene import CameraPose, SceneRenderer, camera_matrices, well_in_view
 from biped_cli.sim.walkworld import WalkWorld
-from biped_cli.vision import features, localization, ranging
+from biped_cli.vision import features, ranging
 
 
 @dataclass(frozen=True)
@@ -128,13 +128,7 @@ class Eyes(LiveCamera):
             width=cfg.image_width, height=cfg.image_height)
         est = self._estimated_camera(hip_x_est, hip_z_est, pitch)
         view, proj = camera_matrices(cfg, est)
-        expected = False
-        if ball_x_guess is not None:
-            px = localization.project((ball_x_guess, 0.0, cfg.ball_radius_m), view, proj,
-                                      cfg.image_width, cfg.image_height)
-            margin = 0.1 * cfg.image_height
-            expected = px is not None and bool(margin <= px[0] <= cfg.image_width - margin
-                                           and margin <= px[1] <= cfg.image_height - margin)
+        expected = ball_x_guess is not None and well_in_view(cfg, view, proj, (ball_x_guess, 0.0))
         det = features.detect(self.reference[id(cfg)], shot.bgr, cfg)
         found = None if det is None else ranging.range_ball(
             det.centre_px, det.radius_px, view, proj, cfg.image_width, cfg.image_height, cfg,

@@ -13,7 +13,10 @@ import math
 
 def fall_reason(other_link: str | None, torso_z_m: float, pitch_rad: float,
                 min_z_m: float, max_pitch_deg: float) -> str | None:
-    """Why the walk has fallen now, or None."""
+    """Why the walk has fallen now, or None.
+
+    Not ``sim.stability.is_stable``: that is the learning stance's ZMP-margin criterion; this
+    is the walk's after-the-fact test (a link down, the torso low or pitched), with a reason."""
     if torso_z_m < min_z_m:
         return f"torso origin at {torso_z_m:.2f} m"
     if abs(math.degrees(pitch_rad)) > max_pitch_deg:

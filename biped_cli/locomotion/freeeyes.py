@@ -19,8 +19,8 @@ import numpy as np
 from biped_cli.config import Config
 from biped_cli.locomotion.eyes import LiveCamera
 from biped_cli.sim.freeworld import FreeWorld
-from biped_cli.sim.scene import CameraPose, camera_matrices
-from biped_cli.vision import features, localization, ranging
+from biped_cli.sim.scene import CameraPose, camera_matrices, well_in_view
+from biped_cli.vision import features, ranging
 
 RANGINGS = {"camera": "camera model (apparent size and ground ray at the estimated pose)",
             "depth": "depth buffer (an idealised range sensor)"}
@@ -96,15 +96,7 @@ class FreeEyes(LiveCamera):
                                     up=tuple(up), width=cfg.image_width,
                                     height=cfg.image_height)
         view, proj = camera_matrices(cfg, self.estimated_camera(torso_pos, torso_rot))
-        expected = False
-        if guess_xy is not None:
-            px = localization.project((float(guess_xy[0]), float(guess_xy[1]),
-                                       cfg.ball_radius_m), view, proj, cfg.image_width,
-                                      cfg.image_height)
-            margin = 0.1 * cfg.image_height
-            expected = px is not None and bool(
-                margin <= px[0] <= cfg.image_width - margin
-                and margin <= px[1] <= cfg.image_height - margin)
+        expected = guess_xy is not None and well_in_view(cfg, view, proj, guess_xy)
         det = features.detect(self.reference[id(cfg)], shot.bgr, cfg)
         est = None
         if det is not None and not _whole(det.centre_px, det.radius_px, cfg):

@@ -97,12 +97,30 @@ def robot_camera(cfg: VisionConfig, urdf_path: Path | None = None) -> CameraPose
 
 
 def in_view(cfg: VisionConfig, camera: CameraPose, view, proj, ball_xy) -> bool:
-    """Whether the ball's centre at ``ball_xy`` projects inside the camera image."""
+    """Whether the ball's centre at ``ball_xy`` projects inside the camera image.
+
+    Not ``well_in_view``: this asks whether a ball is in the frame at all (the walk's refusal
+    before it starts, from the true camera), that one where a look should find it."""
     centre = (float(ball_xy[0]), float(ball_xy[1]), cfg.ball_radius_m)
     px = project(centre, view, proj, cfg.image_width, cfg.image_height)
     near = np.linalg.norm(np.subtract(centre, camera.eye)) < cfg.ball_radius_m + cfg.near_m
     return px is not None and not near and (0 <= px[0] < cfg.image_width
                                             and 0 <= px[1] < cfg.image_height)
+
+
+#: a ball a look expects to find lies this share of the image height inside every edge
+VIEW_MARGIN = 0.1
+
+
+def well_in_view(cfg: VisionConfig, view, proj, ball_xy) -> bool:
+    """Whether a ball centred above ``ball_xy`` projects ``VIEW_MARGIN`` inside the image's
+    edges: where a look should find it (both walks' ``expected_in_view``, from the camera
+    the robot estimates)."""
+    px = project((float(ball_xy[0]), float(ball_xy[1]), cfg.ball_radius_m), view, proj,
+                 cfg.image_width, cfg.image_height)
+    margin = VIEW_MARGIN * cfg.image_height
+    return px is not None and bool(margin <= px[0] <= cfg.image_width - margin
+                                   and margin <= px[1] <= cfg.image_height - margin)
 
 
 def ball_in_view(cfg: VisionConfig, ball_xy) -> bool:

@@ -183,17 +183,21 @@ class Simulator:
 
     def _command(self, names: list[str]) -> None:
         ph = self.physics
+        gains = (ph.position_gain, ph.velocity_gain, ph.max_joint_speed_rad_s)
         for n in names:
-            self._p.setJointMotorControl2(
-                self._robot,
-                self.joint_index(n),
-                pybullet.POSITION_CONTROL,
-                targetPosition=math.radians(self._targets[n]),
-                force=self._effort[n],
-                positionGain=ph.position_gain,
-                velocityGain=ph.velocity_gain,
-                maxVelocity=ph.max_joint_speed_rad_s,
-            )
+            self.motor(n, math.radians(self._targets[n]), 0.0, gains)
+
+    def motor(self, name: str, target_rad: float, rate_rad_s: float,
+              gains: tuple[float, float, float]) -> None:
+        """The one motor command (``set_targets`` and ``WalkWorld.drive``): position control
+        towards ``target_rad`` with velocity feed-forward ``rate_rad_s``, within the joint's
+        effort limit; ``gains`` are (position gain, velocity gain, max speed rad/s)."""
+        kp, kd, max_speed = gains
+        self._p.setJointMotorControl2(
+            self._robot, self.joint_index(name), pybullet.POSITION_CONTROL,
+            targetPosition=target_rad, targetVelocity=rate_rad_s, force=self._effort[name],
+            positionGain=kp, velocityGain=kd, maxVelocity=max_speed,
+        )
 
     def step(self, n: int = 1) -> None:
         """Advance the simulation by n fixed time steps."""

@@ -14,7 +14,8 @@ import numpy as np
 def center_of_pressure(points: np.ndarray, normal_forces_n: np.ndarray) -> np.ndarray | None:
     """Force-weighted mean (x, y) of contact points; None when there is no load.
 
-    On flat ground the centre of pressure of the normal contact forces is the ZMP.
+    On flat ground the centre of pressure of the normal contact forces is the ZMP. The walk's
+    ``FootLoads.zmp_x`` is the same quantity summed per foot (see there why it stays).
     """
     forces = np.asarray(normal_forces_n, dtype=float).reshape(-1)
     if forces.size == 0:
@@ -117,7 +118,10 @@ def is_stable(
     min_height_m: float,
 ) -> bool:
     """The stability criterion: ZMP at least `min_margin_m` inside the support polygon,
-    torso within `max_tilt_deg` of upright and its origin at least `min_height_m` high."""
+    torso within `max_tilt_deg` of upright and its origin at least `min_height_m` high.
+
+    Not ``locomotion.falls``: this is the learning stance's margin criterion (thesis 4.7, ends
+    an episode before any fall); that one says when a walk has already fallen, and why."""
     return bool(
         np.isfinite(margin_m)
         and margin_m >= min_margin_m

@@ -16,7 +16,6 @@ import numpy as np
 
 from biped_cli.config.physics import PhysicsConfig
 from biped_cli.sim import stability
-from biped_cli.sim.client import pybullet
 from biped_cli.sim.model import SIDES
 from biped_cli.sim.simulator import Simulator
 
@@ -56,7 +55,11 @@ class FootLoads:
     support: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
 
     def zmp_x(self) -> float | None:
-        """Centre of pressure x (m) of the foot contacts; None with no foot loaded."""
+        """Centre of pressure x (m) of the foot contacts; None with no foot loaded.
+
+        The quantity of ``stability.center_of_pressure``, summed per foot as ``foot_loads``
+        reads the contacts: routed through that function the float sums reorder and the guided
+        walk changes, so it stays."""
         total = self.force["left"] + self.force["right"]
         return (self.moment["left"] + self.moment["right"]) / total if total > 0 else None
 
@@ -143,13 +146,9 @@ class WalkWorld(Simulator):
         """Position control towards ``angles_rad`` with velocity feed-forward, within the
         effort limits (the motors' own constraint, no torque computed here)."""
         m, rates = self.motors, rates_rad_s or {}
+        gains = (m.position_gain, m.velocity_gain, m.max_speed_rad_s)
         for name, q in angles_rad.items():
-            self._p.setJointMotorControl2(
-                self._robot, self._joint[name], pybullet.POSITION_CONTROL,
-                targetPosition=q, targetVelocity=rates.get(name, 0.0),
-                force=self._effort[name], positionGain=m.position_gain,
-                velocityGain=m.velocity_gain, maxVelocity=m.max_speed_rad_s,
-            )
+            self.motor(name, q, rates.get(name, 0.0), gains)
 
     def joint_angles_rad(self) -> dict[str, float]:
         """Encoder angles (rad) of every actuated joint."""
