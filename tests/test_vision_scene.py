@@ -165,3 +165,17 @@ def test_shipped_scene_assets_are_what_write_assets_makes(tmp_path):
                                   cv2.imread(str(shipped), cv2.IMREAD_UNCHANGED)), name
         else:
             assert path.read_bytes() == shipped.read_bytes(), name
+
+
+def test_a_ball_well_in_view_is_inside_the_margin_and_so_in_view():
+    cfg = VisionConfig()
+    camera = scene.robot_camera(cfg)
+    view, proj = scene.camera_matrices(cfg, camera)
+    seen = [y for y in np.arange(0.0, 3.0, 0.01)
+            if scene.in_view(cfg, camera, view, proj, (2.0, y))]
+    well = [y for y in seen if scene.well_in_view(cfg, view, proj, (2.0, y))]
+    assert seen[0] == 0.0 and well[0] == 0.0  # straight ahead at 2 m: both
+    assert max(well) < max(seen)  # the margin: the frame's last offsets are not well in view
+    assert not scene.well_in_view(cfg, view, proj, (2.0, 3.0))
+    assert all(scene.well_in_view(cfg, view, proj, (2.0, y)) is False
+               for y in np.arange(0.0, 3.0, 0.01) if y not in seen)
