@@ -100,7 +100,7 @@ def test_missing_file(tmp_path):
 
 def test_a_per_trajectory_setting_is_one_mapping_layered_key_by_key(tmp_path):
     (tmp_path / "c.yaml").write_text("walk:\n  stop_aim_m: {gait: 0.2}\n")
-    cfg = resolve(tmp_path / "c.yaml", {"walk": {"trajectory": "gait"}})
+    cfg = resolve(tmp_path / "c.yaml", {"walk": {"trajectory": "gait", "robot": "thesis10"}})
     assert (cfg.walk.stop_aim_m.tables, cfg.walk.stop_aim_m.gait) == (0.16, 0.2)
     assert cfg.walk.aim_gap_m == 0.2
     assert "stop_aim_m: {tables: 0.16, gait: 0.2}" in dump_yaml(cfg)
