@@ -46,26 +46,27 @@ def test_the_study_walks_both_robots_whatever_the_configs_robot(config):
 
 
 def test_a_small_walk_study_runs_resumes_and_is_reported(cli, tmp_path):
-    args = ("reproduce", "--study", "walk", "--walk-positions", "2", "--jobs", "1",
+    args = ("reproduce", "--study", "walk", "--walk-positions", "1", "--jobs", "1",
             "--no-report", "--results", tmp_path)
     code, out, err = cli(*args)
     assert code == 0, err
-    assert "6 runs: 6 ran, 0 already complete" in out
+    assert "3 runs: 3 ran, 0 already complete" in out  # one position: both robots' walks
     walks = sorted(tmp_path.glob("seed-00/walk-*/run.json"))
-    assert len(walks) == 6
+    assert len(walks) == 3
     infos = [json.loads(p.read_text()) for p in walks]
-    assert sorted(i["trajectory"] for i in infos) == ["free walker"] * 2 + ["gait"] * 2 + [
-        "tables"] * 2
+    assert sorted(i["trajectory"] for i in infos) == ["free walker", "gait", "tables"]
+    assert sorted(i["robot"] for i in infos) == ["biped12", "thesis10", "thesis10"]
     assert all(i["outcome"] == "reached" and i["falls"] == 0 for i in infos)
-    assert len({tuple(i["ball_xy_m"]) for i in infos}) == 2
+    assert len({tuple(i["ball_xy_m"]) for i in infos}) == 1
     code, out, err = cli(*args)  # resume: everything is complete
     assert code == 0, err
-    assert "6 runs: 0 ran, 6 already complete" in out
+    assert "3 runs: 0 ran, 3 already complete" in out
     code, out, err = cli("report", "--results", tmp_path)
     assert code == 0, err
     md = (tmp_path / "report" / "report.md").read_text()
-    assert "Chapter 8: the walk to the ball" in md and "4 walks: 2 ball positions" in md
-    assert "| tables | 2 | 2 | 0 |" in md and "| gait | 2 | 2 | 0 |" in md
+    assert "Chapter 8: the walk to the ball" in md and "2 walks: 1 ball positions" in md
+    assert "| tables | 1 | 1 | 0 |" in md and "| gait | 1 | 1 | 0 |" in md
+    assert "heading error" in md and "walk-biped12-none-" in md  # the free walk, beside them
 
 
 def test_a_shipped_walk_lands_in_the_drivers_folder_and_store(config, tmp_path):

@@ -26,13 +26,12 @@ from biped_cli.config import Config
 from biped_cli.errors import ConfigError, DamagedTableError
 from biped_cli.experiments.approach import ApproachRun, run_phase
 from biped_cli.experiments.detection import load_reference, scenario_key
-from biped_cli.experiments.freewalk import aids, folder_name, result_info
+from biped_cli.experiments.freewalk import folder_name, free_info, result_info, write_free_files
 from biped_cli.experiments.runfolder import ensure_writable, now, write_metadata
 from biped_cli.learning.approach import LEG, TASK, ApproachTask, fingerprint
 from biped_cli.learning.lookup import LookupTable
 from biped_cli.learning.store import Key, LookupStore
 from biped_cli.locomotion.approach import ApproachWorld
-from biped_cli.locomotion.freeeyes import RANGINGS
 
 APPROACHES = ("learned", "rule")  # what `biped walk --approach` takes
 
@@ -130,11 +129,7 @@ def run_approach_walk(config: Config, req, xy, say, progress=None,
     w, seed = config.walk, config.run.seed
     folder = results / folder_name(config, xy).replace(f"-{w.guide_mode}-",
                                                        f"-{w.guide_mode}-approach-", 1)
-    info = {"robot": w.robot, "guide": w.guide_mode, "trajectory": "free walker",
-            "ball_xy_m": list(xy), "phase": "none", "stop_band_m": list(w.stop_band_m),
-            "stop_aim_m": config.free.stop_aim_m, "aids": aids(config),
-            "ranging": config.vision.ranging}
-    say(f"free walk (robot {w.robot}, no guide): looking for the ball")
+    info = free_info(config, xy, say)
     with ApproachWorld(config, xy, load_reference(config.vision), task) as world:
         result, walked, learned, story, key = _approach(world, config, task, store, say,
                                                         progress)
@@ -145,12 +140,7 @@ def run_approach_walk(config: Config, req, xy, say, progress=None,
     info.update(result_info(result), **story)
     with atomic_dir(folder) as tmp:
         t0 = time.perf_counter()
-        from biped_cli.outputs.freewalk import write_free_outputs
-
-        label = {"robot": w.robot, "guide": w.guide_mode,
-                 "ranging": RANGINGS[config.vision.ranging]}
-        write_free_outputs(tmp, result, label, xy, config.vision.ball_radius_m, w.gif_fps,
-                           w.stop_band_m)
+        write_free_files(tmp, config, result, xy)
         if learned is not None:
             _write_phase(tmp / "approach-learning", learned, "learning", task.episodes, task)
         if walked is not None:

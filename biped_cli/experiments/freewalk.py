@@ -58,28 +58,39 @@ def result_info(result: FreeWalkResult) -> dict:
     }
 
 
+def free_info(config: Config, xy, say) -> dict:
+    """run.json's keys a free walk knows before it walks (and says that it starts)."""
+    w = config.walk
+    say(f"free walk (robot {w.robot}, no guide): looking for the ball")
+    return {"robot": w.robot, "guide": w.guide_mode, "trajectory": "free walker",
+            "ball_xy_m": list(xy), "phase": "none", "stop_band_m": list(w.stop_band_m),
+            "stop_aim_m": config.free.stop_aim_m, "aids": aids(config),
+            "ranging": config.vision.ranging}
+
+
+def write_free_files(tmp: Path, config: Config, result, xy) -> None:
+    """A free walk's Walk.xlsx, ticks.csv, plots and film into the folder being written."""
+    from biped_cli.outputs.freewalk import write_free_outputs
+
+    w = config.walk
+    label = {"robot": w.robot, "guide": w.guide_mode,
+             "ranging": RANGINGS[config.vision.ranging]}
+    write_free_outputs(tmp, result, label, xy, config.vision.ball_radius_m, w.gif_fps,
+                       w.stop_band_m)
+
+
 def run_free_walk(config: Config, req, xy, push_ns: float | None, say) -> tuple[Path, dict]:
     """The free walk mission; (folder, run.json record)."""
     results = ensure_writable(req.results)
     started, timings = now(), {}
     folder = results / folder_name(config, xy)
-    w = config.walk
-    info = {"robot": w.robot, "guide": w.guide_mode, "trajectory": "free walker",
-            "ball_xy_m": list(xy), "phase": "none", "stop_band_m": list(w.stop_band_m),
-            "stop_aim_m": config.free.stop_aim_m, "aids": aids(config),
-            "ranging": config.vision.ranging, "approach": "rule"}
-    say(f"free walk (robot {w.robot}, no guide): looking for the ball")
+    info = {**free_info(config, xy, say), "approach": "rule"}
     result = free_walk(config, xy, load_reference(config.vision), push_ns)
     timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
     info.update(result_info(result))
     with atomic_dir(folder) as tmp:
         t0 = time.perf_counter()
-        from biped_cli.outputs.freewalk import write_free_outputs
-
-        label = {"robot": w.robot, "guide": w.guide_mode,
-                 "ranging": RANGINGS[config.vision.ranging]}
-        write_free_outputs(tmp, result, label, xy, config.vision.ball_radius_m, w.gif_fps,
-                           w.stop_band_m)
+        write_free_files(tmp, config, result, xy)
         timings["outputs_s"] = time.perf_counter() - t0
         write_metadata(tmp, config, req.command, {"started": started, "finished": now(),
                                                    **info, "timings_s": timings})
