@@ -169,6 +169,7 @@ ABLATIONS = {
     "no CoM velocity term (com_d = 0)": {"com_d": 0.0},
     "with ankle levelling (gain 1)": {"ankle_level_gain": 1.0},
     "no step adjustment": {"step_adjust_gain": 0.0},
+    "no attitude filter (attitude_tau_s = 0)": {"attitude_tau_s": 0.0},
     "no re-planning blend": {"replan_blend": 0.0},
     "ideal sensors (no noise, no bias)": {"imu_noise_deg": 0.0, "imu_bias_deg": 0.0,
                                           "gyro_noise_deg_s": 0.0, "gyro_bias_deg_s": 0.0,

@@ -199,7 +199,7 @@ free:
   adjust_deadband_m: 0.02  # capture-point errors up to this size (m) move no landing [our choice (measured, benchmarks/free_walk.py)]
   max_adjust_m: 0.08  # largest step adjustment (m) [our choice (measured, benchmarks/free_walk.py)]
   replan_blend: 0.0  # at each touchdown the pattern's CoM state moves this fraction of the way to the estimated one (off: measured worse, the CoM servo turns the jump into a kick) [our choice (measured, benchmarks/free_walk.py)]
-  attitude_tau_s: 0.0  # the torso attitude: the gyro's rates integrated, roll and pitch drawn toward the IMU's attitude with this time constant (s; 0: the IMU's attitude as read) [our choice (measured, benchmarks/free_walk.py)]
+  attitude_tau_s: 0.1  # the torso attitude: the gyro's rates integrated, roll and pitch drawn toward the IMU's attitude with this time constant (s; 0: the IMU's attitude as read, whose noise the CoM servo turns into sole chatter) [our choice (measured, benchmarks/free_walk.py)]
   position_gain: 0.6  # motor position gain (stiff position control) [our choice (measured, benchmarks/free_walk.py)]
   velocity_gain: 1.0  # motor velocity gain [our choice (measured, benchmarks/free_walk.py)]
   max_joint_speed_rad_s: 10.0  # joint speed limit (rad/s) [our choice (measured, benchmarks/free_walk.py)]

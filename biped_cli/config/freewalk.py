@@ -60,9 +60,10 @@ class FreeWalkConfig:
     replan_blend: float = _f(0.0, "at each touchdown the pattern's CoM state moves this "
                              "fraction of the way to the estimated one (off: measured worse, "
                              "the CoM servo turns the jump into a kick)", lo=0.0, hi=1.0)
-    attitude_tau_s: float = _f(0.0, "the torso attitude: the gyro's rates integrated, roll "
+    attitude_tau_s: float = _f(0.1, "the torso attitude: the gyro's rates integrated, roll "
                                "and pitch drawn toward the IMU's attitude with this time "
-                               "constant (s; 0: the IMU's attitude as read)", lo=0.0, hi=10.0)
+                               "constant (s; 0: the IMU's attitude as read, whose noise the "
+                               "CoM servo turns into sole chatter)", lo=0.0, hi=10.0)
     position_gain: float = _f(0.6, "motor position gain (stiff position control)", lo=0.01,
                               hi=2.0)
     velocity_gain: float = _f(1.0, "motor velocity gain", lo=0.0, hi=2.0)

@@ -100,6 +100,7 @@ class FreeWalker:
         self.landed_now: str | None = None
         self.settle_t = 0.0
         self.c_pattern = np.zeros(2)
+        self.servo_from = None  # when the CoM servo began to ramp in (s)
         self.last_command: dict[str, float] = {}
         self.zmp_ref_now = np.zeros(2)
 
@@ -159,7 +160,7 @@ class FreeWalker:
             a = min(1.0, self.t / self.cfg.stand_s)
             tz = self.torso_z0 + (self.torso_z - self.torso_z0) * (3 * a * a - 2 * a**3)
             if self.t >= self.cfg.stand_s and self.target is not None:
-                self.stage = "walk"
+                self.stage, self.servo_from = "walk", self.t
                 self._replan(first=True)
             c_cmd = np.array([self.axes[0].position, self.axes[1].position])
             feet = self._feet_now()
@@ -188,7 +189,11 @@ class FreeWalker:
         pat = np.array([ax.position for ax in self.axes])
         vel = np.array([ax.velocity for ax in self.axes])
         self.c_pattern = pat
-        return pat + c.com_p * (pat - self.est.com[:2]) + c.com_d * (vel - self.est.vel[:2])
+        # the servo ramps in over the first shift: switched on at once, the CoM that moved
+        # while the robot lowered itself became a jump of the command (a hop of 2.5 cm)
+        a = min(1.0, (self.t - self.servo_from) / c.first_shift_s)
+        k = a * a * (3.0 - 2.0 * a)
+        return pat + k * (c.com_p * (pat - self.est.com[:2]) + c.com_d * (vel - self.est.vel[:2]))
 
     def _advance(self, r: Reading) -> None:
         """The step timeline: the swing's capture-point adjustment, touchdown (re-plan)."""
