@@ -133,7 +133,7 @@ vision:
   scenario_grid_m: 0.25  # ball positions are rounded to this grid to name the lookup-store scenario [thesis 9.3.1 (scenario = position)]
 walk:
   period_s: 1.6  # gait period of the walk (s); the waypoints keep their share [App. D gait (0.8 s) slowed for this 42 kg robot, measured]
-  robot: thesis10  # thesis10 (the thesis's 10-DOF legs, on the sagittal guide, walking the learned tables: the faithful walk) or biped12 (12 DOF, beyond the thesis: ankle roll, balances itself and turns; the free walker, free: settings) [thesis 3.1 / Table 3.2; README The free walk: biped12 becomes the default once its bars hold on main]
+  robot: biped12  # biped12 (12 DOF, beyond the thesis: ankle roll, balances itself and turns; the free walker, free: settings) or thesis10 (the thesis's 10-DOF legs, on the sagittal guide, walking the learned tables: the faithful walk) [thesis 3.1 / Table 3.2; README The free walk: the default since its bars hold (issue 16)]
   trajectory: tables  # tables (learned lookup tables -> strides) or gait (the continuous thesis gait, the ablation) [thesis 8.1; docs/walk.md]
   guide: auto  # auto (the robot's own: sagittal for thesis10, none for biped12), sagittal (planarizing guide) or none (thesis10 falls sideways: no ankle roll) [urdf/README.md]
   table_strides: 50  # learning episodes per segment table [thesis 9.3.2 strides]

@@ -69,10 +69,10 @@ def walk(
 ) -> None:
     """Walk to the ball it sees, and stop in front of it.
 
-    The default robot, thesis10, is the thesis's walk on the sagittal guide: it reuses or
-    learns the tables of the scenario and walks on the gait built from them. --robot biped12
-    (beyond the thesis) balances itself: it looks, turns toward the ball (searching for it if
-    it is not in view), walks and stops facing it. Both re-localize the ball at every
+    The default robot, biped12 (beyond the thesis), balances itself: it looks, turns toward
+    the ball (searching for it if it is not in view), walks and stops facing it. --robot
+    thesis10 is the thesis's walk on the sagittal guide: it reuses or learns the tables of the
+    scenario and walks on the gait built from them. Both re-localize the ball at every
     touchdown (thesis 8.1 step 8). Exit codes: 0 reached, 20 fell, 21 ball lost, 22 unreachable,
     23 missed (stopped outside the band, or the ball was pushed).
     """

@@ -57,11 +57,11 @@ class WalkConfig:
     period_s: float = _f(1.6, "gait period of the walk (s); the waypoints keep their share",
                          "App. D gait (0.8 s) slowed for this 42 kg robot, measured",
                          lo=0, hi=MAX_PERIOD_S, **OPEN)
-    robot: str = _f("thesis10", "thesis10 (the thesis's 10-DOF legs, on the sagittal guide, "
-                    "walking the learned tables: the faithful walk) or biped12 (12 DOF, beyond "
-                    "the thesis: ankle roll, balances itself and turns; the free walker, free: "
-                    "settings)", "thesis 3.1 / Table 3.2; README The free walk: biped12 "
-                    "becomes the default once its bars hold on main", choices=ROBOTS)
+    robot: str = _f("biped12", "biped12 (12 DOF, beyond the thesis: ankle roll, balances "
+                    "itself and turns; the free walker, free: settings) or thesis10 (the "
+                    "thesis's 10-DOF legs, on the sagittal guide, walking the learned tables: "
+                    "the faithful walk)", "thesis 3.1 / Table 3.2; README The free walk: the "
+                    "default since its bars hold (issue 16)", choices=ROBOTS)
     trajectory: str = _f("tables", "tables (learned lookup tables -> strides) or gait (the "
                          "continuous thesis gait, the ablation)", "thesis 8.1; docs/walk.md",
                          choices=TRAJECTORIES)
