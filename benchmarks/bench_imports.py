@@ -20,7 +20,7 @@ from pathlib import Path
 
 BIPED = str(Path(sys.executable).with_name("biped"))
 HEAVY = ("matplotlib", "pandas", "cv2", "pybullet", "scipy", "openpyxl", "xlsxwriter", "ray",
-         "PIL", "rich", "pydantic")
+         "PIL", "rich", "pydantic", "gymnasium")
 SHOW = "import sys; print(' '.join(m for m in {heavy!r} if m in sys.modules), file=sys.stderr)"
 CASES = {
     "python -c pass (the floor)": [sys.executable, "-c", "pass"],

@@ -7,7 +7,7 @@ import sys
 import pytest
 
 HEAVY = ("matplotlib", "pandas", "cv2", "pybullet", "scipy", "openpyxl", "xlsxwriter", "ray",
-         "rich")
+         "rich", "gymnasium")
 
 
 def loaded(code: str) -> set[str]:
@@ -28,8 +28,9 @@ def test_help_imports_none_of_the_heavy_libraries():
     ("module", "never"),
     [
         # the walk renders, detects and simulates, but plots, tables and the sighting's
-        # workbook load their libraries only when they are written
-        ("biped_cli.experiments.walk", {"matplotlib", "pandas", "openpyxl", "ray"}),
+        # workbook load their libraries only when they are written, and the environments
+        # (Gymnasium) only when a segment's table is learned
+        ("biped_cli.experiments.walk", {"matplotlib", "pandas", "openpyxl", "ray", "gymnasium"}),
         # learn and detect: the learning stack and OpenCV come with the run that uses them
         ("biped_cli.experiments.scenario", set(HEAVY)),
         # a detection renders and matches; SciPy only regenerates a shipped texture

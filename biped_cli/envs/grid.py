@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-import numpy as np
-
+from biped_cli.config.grid import grid_deg
 from biped_cli.envs.base import JointEnv, Move
+
+__all__ = ["GridJointEnv", "grid_deg"]
 
 
 class GridJointEnv(JointEnv):
@@ -21,8 +22,3 @@ class GridJointEnv(JointEnv):
     def _drive(self, state: int, target: int) -> Move:
         """The MATLAB code moves the joint exactly to the commanded grid angle."""
         return self._moves[target]
-
-
-def grid_deg(start_deg: float, goal_deg: float, states: int) -> np.ndarray:
-    """The thesis's state grid: ``linspace(start, goal, states)`` in degrees (App. D)."""
-    return np.linspace(start_deg, goal_deg, states)

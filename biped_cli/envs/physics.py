@@ -15,9 +15,9 @@ import math
 
 import numpy as np
 
+from biped_cli.config.grid import grid_deg
 from biped_cli.config.physics import PhysicsConfig
 from biped_cli.envs.base import JointEnv, Move
-from biped_cli.envs.grid import grid_deg
 from biped_cli.envs.picture import HEIGHT, WIDTH
 from biped_cli.errors import ConfigError, ModelError
 from biped_cli.sim.model import other_side

@@ -10,15 +10,18 @@ import time
 import zlib
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from biped_cli.config import Config, final_goal, goal_at
 from biped_cli.config.limits import episode_step_cap
-from biped_cli.envs import JointEnv
 from biped_cli.learning.agent import QAgent, make_agent
 from biped_cli.learning.lookup import LookupTable, from_learning
 from biped_cli.learning.records import RunRecords, StepLog
+
+if TYPE_CHECKING:  # the walk imports this module: Gymnasium comes with an env, not with it
+    from biped_cli.envs import JointEnv
 
 Progress = Callable[[int], None]
 

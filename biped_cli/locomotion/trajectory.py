@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from biped_cli.config import Config, JointConfig
-from biped_cli.envs import grid_deg, make_env
+from biped_cli.config.grid import grid_deg
 from biped_cli.errors import DamagedTableError
 from biped_cli.learning.lookup import LookupTable
 from biped_cli.learning.runner import Rngs, learn
@@ -163,6 +163,10 @@ def obtain_tables(config: Config, pattern: GaitPattern, store_path: Path,
                 key = segment_key(config, seg, leg)
                 found = _own_table(store, key, strides, config.run.seed)
                 if found is None:
+                    # the environments (and Gymnasium) only when a table is learned: a walk
+                    # on stored tables never imports them
+                    from biped_cli.envs import make_env
+
                     task = segment_config(config, seg)
                     env = make_env(task, joint, leg=leg)
                     rngs = Rngs.from_seed(config.run.seed, f"walk/{leg}/{joint}/{k}")
