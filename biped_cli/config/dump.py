@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 from typing import Any
 
 import yaml
@@ -35,9 +36,30 @@ def dump_yaml(cfg: Config) -> str:
                     flow = yaml.safe_dump(to_dict(sub), default_flow_style=True, width=1000)
                     lines.append(f"{pad}  {name}: {flow.strip()}")
             else:
-                text = yaml.safe_dump(to_dict(value), default_flow_style=True, width=1000)
-                text = text.strip().removesuffix("...").strip()
-                lines.append(f"{pad}{f.name}: {text}{comment}")
+                lines.append(f"{pad}{f.name}: {_scalar(value)}{comment}")
 
     emit(cfg, 0)
     return "\n".join(lines) + "\n"
+
+
+def _scalar(value: Any) -> str:
+    """``value`` (a number, string, bool, None or a tuple of them) as flow-style YAML.
+
+    Memoized on the value's type and repr: a walk study names each of its run folders by a
+    hash of this dump, and PyYAML takes ~0.2 ms a value, ~50 ms a config (repr, not the value
+    alone, tells ``(1, 2.0)`` from ``(1.0, 2)``, which compare equal).
+    """
+    try:
+        return _scalar_memo(type(value), repr(value), value)
+    except TypeError:  # unhashable (a list): not memoized
+        return _scalar_text(value)
+
+
+@functools.lru_cache(maxsize=4096)
+def _scalar_memo(kind: type, text: str, value: Any) -> str:
+    return _scalar_text(value)
+
+
+def _scalar_text(value: Any) -> str:
+    text = yaml.safe_dump(to_dict(value), default_flow_style=True, width=1000)
+    return text.strip().removesuffix("...").strip()
