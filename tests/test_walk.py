@@ -185,7 +185,9 @@ def test_the_controller_aimed_at_the_true_ball_reaches_every_ball_of_a_grid(tmp_
     from biped_cli.experiments.walk import reference
     from biped_cli.locomotion.walking import walk
 
-    config = resolve(None, {"run": {"backend": "grid"}, "walk": {"robot": "thesis10"}})
+    # no film: the walks here are scored, never watched (the film is test_walk_reaches_...'s)
+    config = resolve(None, {"run": {"backend": "grid"},
+                            "walk": {"robot": "thesis10", "gif_fps": 0.0}})
     assert config.walk.trajectory == "tables"
     ref, slip, _ = reference(config, tmp_path / "lookup.sqlite")
     lo, hi = config.walk.stop_band_m
@@ -202,10 +204,12 @@ def test_the_controller_aimed_at_the_true_ball_reaches_every_ball_of_a_grid(tmp_
 def test_a_walk_that_pushes_the_ball_is_missed_not_reached(cli, tmp_path):
     """The continuous gait's swing reaches past its landing point: at this ball it pushes the
     ball away before the stop. The robot stands, but it has not stopped in front of the ball."""
+    no_film = tmp_path / "no-film.yaml"  # the film is not what this walk is about
+    no_film.write_text("walk:\n  gif_fps: 0\n")
     code, _, err = cli("walk", "--robot", "thesis10",
                        "--ball", "1.99", "0.05", "--trajectory", "gait",
-                       "--results", tmp_path, "-q")
+                       "--results", tmp_path / "r", "--config", no_film, "-q")
     assert code == 23 and err.count("\n") == 1 and "pushed" in err, err
-    (folder,) = tmp_path.glob("walk-gait-*")
+    (folder,) = (tmp_path / "r").glob("walk-gait-*")
     info = json.loads((folder / "run.json").read_text())
     assert info["outcome"] == "missed" and info["ball_touched"] and info["ball_moved_m"] > 0.01

@@ -29,10 +29,12 @@ def test_without_the_guide_the_robot_falls_and_says_after_how_many_steps(cli, tm
 
 
 def test_kick_after_a_reached_stop_rolls_the_ball(cli, tmp_path):
-    code, out, err = cli("walk", "--robot", "thesis10",
-                         "--ball", "1.1", "0", "--kick", "--results", tmp_path)
+    no_film = tmp_path / "no-film.yaml"  # the kick is scored from run.json and ticks.csv
+    no_film.write_text("walk:\n  gif_fps: 0\n")
+    code, out, err = cli("walk", "--robot", "thesis10", "--ball", "1.1", "0", "--kick",
+                         "--results", tmp_path / "r", "--config", no_film)
     assert code == 0, err
-    (folder,) = tmp_path.glob("walk-tables-sagittal-*")
+    (folder,) = (tmp_path / "r").glob("walk-tables-sagittal-*")
     info = json.loads((folder / "run.json").read_text())
     assert info["outcome"] == "reached" and 0.05 <= info["stop_gap_m"] <= 0.30
     assert not info["ball_touched"]  # the stop is scored before the kick

@@ -46,12 +46,14 @@ def test_the_study_walks_both_robots_whatever_the_configs_robot(config):
 
 
 def test_a_small_walk_study_runs_resumes_and_is_reported(cli, tmp_path):
+    no_film = tmp_path / "no-film.yaml"  # the study is scored from run.json: no walk.gif
+    no_film.write_text("walk:\n  gif_fps: 0\n")
     args = ("reproduce", "--study", "walk", "--walk-positions", "1", "--jobs", "1",
-            "--no-report", "--results", tmp_path)
+            "--no-report", "--results", tmp_path / "r", "--config", no_film)
     code, out, err = cli(*args)
     assert code == 0, err
     assert "3 runs: 3 ran, 0 already complete" in out  # one position: both robots' walks
-    walks = sorted(tmp_path.glob("seed-00/walk-*/run.json"))
+    walks = sorted((tmp_path / "r").glob("seed-00/walk-*/run.json"))
     assert len(walks) == 3
     infos = [json.loads(p.read_text()) for p in walks]
     assert sorted(i["trajectory"] for i in infos) == ["free walker", "gait", "tables"]
@@ -61,15 +63,19 @@ def test_a_small_walk_study_runs_resumes_and_is_reported(cli, tmp_path):
     code, out, err = cli(*args)  # resume: everything is complete
     assert code == 0, err
     assert "3 runs: 0 ran, 3 already complete" in out
-    code, out, err = cli("report", "--results", tmp_path)
+    code, out, err = cli("report", "--results", tmp_path / "r")
     assert code == 0, err
-    md = (tmp_path / "report" / "report.md").read_text()
+    md = (tmp_path / "r" / "report" / "report.md").read_text()
     assert "Chapter 8: the walk to the ball" in md and "2 walks: 1 ball positions" in md
     assert "| tables | 1 | 1 | 0 |" in md and "| gait | 1 | 1 | 0 |" in md
     assert "heading error" in md and "walk-biped12-none-" in md  # the free walk, beside them
 
 
 def test_a_shipped_walk_lands_in_the_drivers_folder_and_store(config, tmp_path):
+    import dataclasses
+
+    # no film: the shipping is what is checked, not the walk's GIF
+    config = dataclasses.replace(config, walk=dataclasses.replace(config.walk, gif_fps=0.0))
     (task,) = plan(config, SweepOptions(results=tmp_path, study="walk", walk_positions=1))
     task = task[:1]  # the tables walk: it learns its segment tables
     todo = to_run(task)
