@@ -41,6 +41,9 @@ def save_figure(fig: Figure, path: Path, dpi: int = DPI, vector: bool = False) -
     Both are cropped to the figure's tight bounding box, measured once: finding it takes as
     long as drawing a many-panel figure, and savefig(bbox_inches="tight") would find it anew
     for each format (the PNG is the same pixels; the SVG's box differs by under 0.1 pt).
+    The layout is done once too, by that measuring draw: with a layout engine set, savefig
+    draws the whole figure once more before the real draw only to lay it out again (the PNG
+    is the same bytes; the SVG gets the PNG's layout rather than one redone at 72 dpi).
     """
     FigureCanvasAgg(fig)
     shown_dpi, fig.dpi = fig.dpi, dpi  # measure at the PNG's resolution, as savefig would
@@ -49,11 +52,16 @@ def save_figure(fig: Figure, path: Path, dpi: int = DPI, vector: bool = False) -
         box = fig.get_tightbbox(fig.canvas.get_renderer()).padded(rcParams["savefig.pad_inches"])
     finally:
         fig.dpi = shown_dpi
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=dpi, bbox_inches=box, pil_kwargs=PNG_OPTIONS)
-    if vector:
-        with atomic_path(path.with_suffix(".svg")) as tmp:
-            fig.savefig(tmp, format="svg", bbox_inches=box)
+    engine = fig.get_layout_engine()
+    fig.set_layout_engine(None)  # (rcParams leave figures without one: None sets none)
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, format="png", dpi=dpi, bbox_inches=box, pil_kwargs=PNG_OPTIONS)
+        if vector:
+            with atomic_path(path.with_suffix(".svg")) as tmp:
+                fig.savefig(tmp, format="svg", bbox_inches=box)
+    finally:
+        fig.set_layout_engine(engine)
 
 
 def time_limits(values: np.ndarray) -> tuple[float, float] | None:
