@@ -40,13 +40,15 @@ def installed(tmp_path_factory):
     if built.returncode != 0:
         pytest.fail(f"wheel build failed: {built.stderr[-2000:]}")
     wheel = next(work.glob("biped-*.whl"))
-    venv.EnvBuilder(with_pip=True).create(work / "venv")
+    # no pip of its own (ensurepip costs ~4 s CPU): the test venv's pip (>= 22.3, --python;
+    # the Makefile upgrades it) installs into it
+    venv.EnvBuilder(with_pip=False).create(work / "venv")
     py = work / "venv" / "bin" / "python"
     site = _run([str(py), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
                 cwd=work).stdout.strip()
     (Path(site) / "deps.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
-    inst = _run([str(py), "-m", "pip", "install", "-q", "--no-deps", "--no-index", str(wheel)],
-                cwd=work)
+    inst = _run([sys.executable, "-m", "pip", "--python", str(py), "install", "-q", "--no-deps",
+                 "--no-index", str(wheel)], cwd=work)
     assert inst.returncode == 0, inst.stderr
     where = _run([str(py), "-c", "import biped_cli; print(biped_cli.__file__)"], cwd=work)
     assert str(ROOT) not in where.stdout and "site-packages" in where.stdout, where.stdout
