@@ -17,9 +17,12 @@ $(STAMP): pyproject.toml
 run: $(STAMP)
 	$(BIN)/biped learn --joint hip --strides 200
 
-## test: create/update the environment with test extras and run the test suite
+## test: create/update the environment with test extras and run the test suite, on
+## TEST_JOBS processes (pytest-xdist; CI's machine has 2 cores), a test file to a process so
+## each module-scoped fixture is built once; TEST_JOBS=0 runs it in this process
+TEST_JOBS ?= 2
 test: $(STAMP)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n $(TEST_JOBS) --dist loadfile
 
 ## test-cluster: add the cluster extra (Ray) and run the two-node Ray cluster test (root, unshare)
 test-cluster: $(STAMP)
