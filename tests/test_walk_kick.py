@@ -12,10 +12,12 @@ FILES = ("Walk.xlsx", "ticks.csv", "walk_progress.png", "walk_joints.png",
 
 
 def test_without_the_guide_the_robot_falls_and_says_after_how_many_steps(cli, tmp_path):
-    code, out, err = cli("walk", "--robot", "thesis10",
-                         "--ball", "1.5", "0", "--guide", "none", "--results", tmp_path)
+    sparse = tmp_path / "film-1fps.yaml"  # a film of 1 frame/s shows walk.gif is written
+    sparse.write_text("walk:\n  gif_fps: 1\n")
+    code, out, err = cli("walk", "--robot", "thesis10", "--ball", "1.5", "0", "--guide", "none",
+                         "--results", tmp_path / "r", "--config", sparse)
     assert code == 20, err
-    (folder,) = tmp_path.glob("walk-tables-none-*")
+    (folder,) = (tmp_path / "r").glob("walk-tables-none-*")
     assert all((folder / name).is_file() for name in FILES)  # complete, whatever the outcome
     info = json.loads((folder / "run.json").read_text())
     assert info["outcome"] == "fell" and info["falls"] == 1 and info["guide"] == "none"
