@@ -35,6 +35,11 @@ class OutputError(BipedError):
     exit_code = 4
 
 
+class FilmError(OutputError):
+    """The walk's film could not be drawn: its renderer process stopped (its last line says
+    why)."""
+
+
 class ModelError(BipedError):
     """The robot model (URDF) is missing, malformed or lacks a named joint."""
 

@@ -140,14 +140,12 @@ class _BlindEyes:
         self.looks.append(look)
         return look
 
-    def snapshot(self, width, height):
-        return np.zeros((height, width, 3), np.uint8)
-
     def close(self):
         pass
 
 
 def test_a_ball_missed_twice_in_view_is_lost_and_the_robot_stops(config):
+    import dataclasses
     from types import SimpleNamespace
 
     from biped_cli.locomotion.records import StrideRecord
@@ -158,12 +156,13 @@ def test_a_ball_missed_twice_in_view_is_lost_and_the_robot_stops(config):
                                                   for j in ("hip_pitch", "knee_pitch",
                                                             "ankle_pitch")},
         torso_pitch=lambda: (0.0, 0.0),
-        render_side=lambda w, h, **view: np.zeros((h, w, 3), np.uint8),
         geometry=SimpleNamespace(thigh_m=0.38, shank_m=0.38, foot_height_m=0.1))
     ctl = SimpleNamespace(stage="walk", target=1.5, odo=SimpleNamespace(
         ankle={"left": 0.3, "right": 0.1}, toe_x=0.45))
     ctl.aim = lambda x: setattr(ctl, "target", x)
     task = SimpleNamespace(world=world, ctl=ctl, strides=[StrideRecord(0, "left", 0.0)])
+    # no film: its frames are drawn by a process of their own, from a real world
+    config = dataclasses.replace(config, walk=dataclasses.replace(config.walk, gif_fps=0.0))
     watch = Watch(config, task, None)
     watch.eyes = _BlindEyes()
     for k in (1, 2):

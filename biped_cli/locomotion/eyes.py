@@ -107,14 +107,6 @@ class Eyes(LiveCamera):
         return CameraPose(tuple(eye.tolist()), tuple((r @ self._fwd0).tolist()),
                           tuple((r @ self._up0).tolist()), "estimated")
 
-    def snapshot(self, width: int, height: int) -> np.ndarray:
-        """The torso camera's live view (RGB) at this size, for the film: no detection."""
-        eye, fwd, up = self.world.camera_pose()
-        ball = self.world.ball_position()
-        return self.renderer.render(
-            None if ball is None else (float(ball[0]), float(ball[1])), eye=tuple(eye),
-            target=tuple(np.add(eye, fwd)), up=tuple(up), width=width, height=height).rgb
-
     def look(self, t_s: float, hip_x_est: float, hip_z_est: float, pitch: float,
              ball_x_guess: float | None) -> Look:
         """Render the live view, find the ball, localize it with the estimated camera."""

@@ -20,6 +20,7 @@ import numpy as np
 from biped_cli.config import Config
 from biped_cli.locomotion.curves import Reference
 from biped_cli.locomotion.eyes import Eyes, hip_estimate
+from biped_cli.locomotion.film import FilmCrew
 from biped_cli.locomotion.kick import kick
 from biped_cli.locomotion.protocol import Outcome
 from biped_cli.locomotion.records import WalkResult
@@ -50,6 +51,10 @@ class Watch:
         self.seen_strides = 1
         self.film: list[tuple[float, np.ndarray, np.ndarray | None]] = []
         self.next_frame_s = 0.0
+        # the frames are drawn by a second process while this one steps (locomotion.film)
+        self.crew = None if self.cfg.gif_fps <= 0 else FilmCrew(
+            config, motors(config), self.cfg.guide_mode == "sagittal", _ball_xy(task.world),
+            self.eyes is not None, FILM_VIEW)
 
     def after_tick(self) -> None:
         """Look again after a touchdown; keep a side-view frame every ``1 / gif_fps`` s."""
@@ -57,13 +62,21 @@ class Watch:
         if self.eyes is not None and len(strides) > self.seen_strides:
             self.seen_strides = len(strides)
             self._look(t)
-        if self.cfg.gif_fps > 0 and t >= self.next_frame_s:
+        if self.crew is not None and t >= self.next_frame_s:
             self.next_frame_s = t + 1.0 / self.cfg.gif_fps
-            w, h = self.cfg.gif_size_px
             # the camera panel is live (it sees the first look, a push, the kick)
-            live = self.eyes.snapshot(w, h) if self.eyes is not None else None
-            self.film.append((t, self.world.render_side(w, h, **FILM_VIEW),
-                              live))
+            camera = None
+            if self.eyes is not None:
+                eye, fwd, up = self.world.camera_pose()
+                ball = _ball_xy(self.world)
+                camera = (ball, tuple(eye), tuple(np.add(eye, fwd)), tuple(up))
+            self.crew.shoot(t, self.world.pose(), camera)
+
+    def developed(self) -> None:
+        """Gather the film's frames into ``film`` (the list the result holds): once, at the
+        walk's end."""
+        if self.crew is not None:
+            self.film.extend(self.crew.frames())
 
     def _look(self, t: float) -> None:
         ctl, gap = self.task.ctl, self.cfg.aim_gap_m
@@ -87,9 +100,16 @@ class Watch:
                 ctl.aim(ctl.odo.toe_x)  # stop safely at the next step
 
     def close(self) -> None:
-        """Release the camera's renderer."""
+        """Release the camera's renderer and end the film's process."""
         if self.eyes is not None:
             self.eyes.close()
+        if self.crew is not None:
+            self.crew.close()
+
+
+def _ball_xy(world: WalkWorld) -> tuple[float, float] | None:
+    ball = world.ball_position()
+    return None if ball is None else (float(ball[0]), float(ball[1]))
 
 
 def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
@@ -116,6 +136,7 @@ def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
             result = task.score(watch.lost, looks, watch.film, t0)
             if cfg.kick and result.outcome is Outcome.REACHED:
                 kicked = kick(task, cfg, watch.after_tick)
+            watch.developed()
         finally:
             watch.close()
         if kicked is not None:  # the ticks and the clocks run on through the kick

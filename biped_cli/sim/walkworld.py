@@ -4,7 +4,8 @@ asks (toe and ankle positions, the ball).
 
 The controller uses only what the robot could sense (encoders, IMU pitch and rate, foot force
 sensors); the toe, ankle and ball positions are simulator truth, for scoring and records.
-A walk is one continuous motion: nothing here saves or restores a state.
+A walk is one continuous motion: nothing here saves or restores a state. ``pose`` and
+``set_pose`` carry where every body is to a second world that only draws (the film's).
 """
 
 from __future__ import annotations
@@ -233,3 +234,21 @@ class WalkWorld(Simulator):
     def torso_speed(self) -> float:
         """Magnitude of the torso's linear velocity (m/s)."""
         return float(np.linalg.norm(self._p.getBaseVelocity(self._robot)[0]))
+
+    def pose(self) -> tuple:
+        """Where every body is: the robot's base and joint positions, the ball's base (None
+        without one); what a second world built the same way needs to draw this one."""
+        p, r = self._p, self._robot
+        joints = tuple(s[0] for s in p.getJointStates(r, range(p.getNumJoints(r))))
+        ball = None if self._ball is None else p.getBasePositionAndOrientation(self._ball)
+        return p.getBasePositionAndOrientation(r), joints, ball
+
+    def set_pose(self, pose: tuple) -> None:
+        """Put every body where another world's ``pose()`` says, to draw it: PyBullet's reset
+        functions, so never in a world that walks."""
+        (base, joints, ball), p, r = pose, self._p, self._robot
+        p.resetBasePositionAndOrientation(r, *base)
+        for j, q in enumerate(joints):
+            p.resetJointState(r, j, q)
+        if ball is not None:
+            p.resetBasePositionAndOrientation(self._ball, *ball)

@@ -1,0 +1,123 @@
+"""The guided walk's film, drawn by a second process while this one steps the physics.
+
+TinyRenderer holds the GIL, so a thread cannot draw while PyBullet steps; a process on the
+other core can. At each film time the walk sends where every body is (``WalkWorld.pose``) and
+where the torso camera looks; the crew's own world, built from the same config, is set to
+that pose and draws the side view, and its own camera scene the live panel, exactly as the
+walk's world and eyes would (the same bytes: ``tests/test_film.py``). The frames come back
+when the walk asks for them, at its end.
+
+The crew is ``python -m biped_cli.locomotion.film`` with two pipes (its standard streams
+carry PyBullet's chatter): the walk's requests in, pickled, and the frames out. It ends when
+its input closes, so a walk that dies leaves no crew behind.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import pickle
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+from biped_cli.errors import FilmError
+
+Frame = tuple[float, np.ndarray, "np.ndarray | None"]  # time (s), side view, camera panel
+
+
+class FilmCrew:
+    """A second process drawing the walk's film frames; ``frames()`` gathers them."""
+
+    def __init__(self, config, motors, guide: bool, ball_xy, live: bool, view: dict) -> None:
+        """The crew's world: ``config``'s physics with ``motors`` and the guide (``guide``), a
+        ball at ``ball_xy`` (or none), the camera panel with ``live``, the side ``view``."""
+        crew_in, self._to_crew = os.pipe()
+        self._from_crew, crew_out = os.pipe()
+        self._log = tempfile.TemporaryFile()
+        self._proc = subprocess.Popen(
+            [sys.executable, "-m", "biped_cli.locomotion.film", str(crew_in), str(crew_out)],
+            pass_fds=(crew_in, crew_out), stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL, stderr=self._log)
+        os.close(crew_in)
+        os.close(crew_out)
+        self._handed = False
+        self._out = os.fdopen(self._to_crew, "wb")
+        self._in = os.fdopen(self._from_crew, "rb")
+        self._send((config, motors, guide, ball_xy, live, view))
+
+    def _send(self, message) -> None:
+        try:  # at once, not when a buffer fills: the crew draws while the walk steps
+            pickle.dump(message, self._out, protocol=pickle.HIGHEST_PROTOCOL)
+            self._out.flush()
+        except BrokenPipeError:
+            raise self._failed() from None
+
+    def shoot(self, t_s: float, pose: tuple, camera: tuple | None) -> None:
+        """Ask for the frame at ``t_s``: the world's ``pose()`` and, for the live panel, the
+        camera's (ball xy or None, eye, target, up)."""
+        self._send((t_s, pose, camera))
+
+    def frames(self) -> list[Frame]:
+        """Every frame asked for, in order (waits for the last to be drawn)."""
+        self._send(None)
+        self._out.close()
+        try:
+            frames = pickle.load(self._in)
+        except (EOFError, pickle.UnpicklingError):
+            raise self._failed() from None
+        self._handed = True
+        return frames
+
+    def _failed(self) -> FilmError:
+        self._proc.wait()
+        self._log.seek(0)
+        lines = self._log.read().decode(errors="replace").strip().splitlines()
+        return FilmError("the walk's film renderer stopped (exit "
+                             f"{self._proc.returncode}): {lines[-1] if lines else 'no message'}")
+
+    def close(self) -> None:
+        """End the crew and release its pipes: it exits by itself once it has handed its
+        frames back, else (the walk failed or was stopped) it is killed at once."""
+        for f in (self._out, self._in):
+            with contextlib.suppress(OSError):  # a pipe the crew no longer reads
+                f.close()
+        try:
+            self._proc.wait(timeout=10 if self._handed else 0)
+        except subprocess.TimeoutExpired:
+            self._proc.kill()
+            self._proc.wait()
+        self._log.close()
+
+
+def _crew(inp, out) -> None:
+    """The second process: build the world, draw each frame asked for, hand them back."""
+    from biped_cli.sim.scene import SceneRenderer
+    from biped_cli.sim.walkworld import WalkWorld
+
+    config, motors, guide, ball_xy, live, view = pickle.load(inp)
+    w, h = config.walk.gif_size_px
+    frames: list[Frame] = []
+    with WalkWorld(config.physics, motors, guide) as world:
+        if ball_xy is not None:
+            world.add_ball(float(ball_xy[0]), float(ball_xy[1]), config.vision.ball_radius_m,
+                           config.walk.ball_mass_kg)
+        with SceneRenderer(config.vision) if live else contextlib.nullcontext() as camera:
+            while (ask := pickle.load(inp)) is not None:
+                t, pose, cam = ask
+                world.set_pose(pose)
+                panel = None if not live or cam is None else camera.render(
+                    cam[0], eye=cam[1], target=cam[2], up=cam[3], width=w, height=h).rgb
+                frames.append((t, world.render_side(w, h, **view), panel))
+    pickle.dump(frames, out, protocol=pickle.HIGHEST_PROTOCOL)
+    out.flush()
+
+
+if __name__ == "__main__":
+    with os.fdopen(int(sys.argv[1]), "rb") as _inp, os.fdopen(int(sys.argv[2]), "wb") as _out:
+        try:
+            _crew(_inp, _out)
+        except EOFError:  # the walk is gone: nothing to hand back
+            sys.exit(0)
