@@ -140,14 +140,12 @@ class _BlindEyes:
         self.looks.append(look)
         return look
 
-    def snapshot(self, width, height):
-        return np.zeros((height, width, 3), np.uint8)
-
     def close(self):
         pass
 
 
 def test_a_ball_missed_twice_in_view_is_lost_and_the_robot_stops(config):
+    import dataclasses
     from types import SimpleNamespace
 
     from biped_cli.locomotion.records import StrideRecord
@@ -158,12 +156,13 @@ def test_a_ball_missed_twice_in_view_is_lost_and_the_robot_stops(config):
                                                   for j in ("hip_pitch", "knee_pitch",
                                                             "ankle_pitch")},
         torso_pitch=lambda: (0.0, 0.0),
-        render_side=lambda w, h, **view: np.zeros((h, w, 3), np.uint8),
         geometry=SimpleNamespace(thigh_m=0.38, shank_m=0.38, foot_height_m=0.1))
     ctl = SimpleNamespace(stage="walk", target=1.5, odo=SimpleNamespace(
         ankle={"left": 0.3, "right": 0.1}, toe_x=0.45))
     ctl.aim = lambda x: setattr(ctl, "target", x)
     task = SimpleNamespace(world=world, ctl=ctl, strides=[StrideRecord(0, "left", 0.0)])
+    # no film: its frames are drawn by a process of their own, from a real world
+    config = dataclasses.replace(config, walk=dataclasses.replace(config.walk, gif_fps=0.0))
     watch = Watch(config, task, None)
     watch.eyes = _BlindEyes()
     for k in (1, 2):
@@ -185,7 +184,9 @@ def test_the_controller_aimed_at_the_true_ball_reaches_every_ball_of_a_grid(tmp_
     from biped_cli.experiments.walk import reference
     from biped_cli.locomotion.walking import walk
 
-    config = resolve(None, {"run": {"backend": "grid"}, "walk": {"robot": "thesis10"}})
+    # no film: the walks here are scored, never watched (the film is test_walk_reaches_...'s)
+    config = resolve(None, {"run": {"backend": "grid"},
+                            "walk": {"robot": "thesis10", "gif_fps": 0.0}})
     assert config.walk.trajectory == "tables"
     ref, slip, _ = reference(config, tmp_path / "lookup.sqlite")
     lo, hi = config.walk.stop_band_m
@@ -202,10 +203,12 @@ def test_the_controller_aimed_at_the_true_ball_reaches_every_ball_of_a_grid(tmp_
 def test_a_walk_that_pushes_the_ball_is_missed_not_reached(cli, tmp_path):
     """The continuous gait's swing reaches past its landing point: at this ball it pushes the
     ball away before the stop. The robot stands, but it has not stopped in front of the ball."""
+    no_film = tmp_path / "no-film.yaml"  # the film is not what this walk is about
+    no_film.write_text("walk:\n  gif_fps: 0\n")
     code, _, err = cli("walk", "--robot", "thesis10",
                        "--ball", "1.99", "0.05", "--trajectory", "gait",
-                       "--results", tmp_path, "-q")
+                       "--results", tmp_path / "r", "--config", no_film, "-q")
     assert code == 23 and err.count("\n") == 1 and "pushed" in err, err
-    (folder,) = tmp_path.glob("walk-gait-*")
+    (folder,) = (tmp_path / "r").glob("walk-gait-*")
     info = json.loads((folder / "run.json").read_text())
     assert info["outcome"] == "missed" and info["ball_touched"] and info["ball_moved_m"] > 0.01

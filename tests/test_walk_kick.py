@@ -12,10 +12,12 @@ FILES = ("Walk.xlsx", "ticks.csv", "walk_progress.png", "walk_joints.png",
 
 
 def test_without_the_guide_the_robot_falls_and_says_after_how_many_steps(cli, tmp_path):
-    code, out, err = cli("walk", "--robot", "thesis10",
-                         "--ball", "1.5", "0", "--guide", "none", "--results", tmp_path)
+    sparse = tmp_path / "film-1fps.yaml"  # a film of 1 frame/s shows walk.gif is written
+    sparse.write_text("walk:\n  gif_fps: 1\n")
+    code, out, err = cli("walk", "--robot", "thesis10", "--ball", "1.5", "0", "--guide", "none",
+                         "--results", tmp_path / "r", "--config", sparse)
     assert code == 20, err
-    (folder,) = tmp_path.glob("walk-tables-none-*")
+    (folder,) = (tmp_path / "r").glob("walk-tables-none-*")
     assert all((folder / name).is_file() for name in FILES)  # complete, whatever the outcome
     info = json.loads((folder / "run.json").read_text())
     assert info["outcome"] == "fell" and info["falls"] == 1 and info["guide"] == "none"
@@ -29,10 +31,12 @@ def test_without_the_guide_the_robot_falls_and_says_after_how_many_steps(cli, tm
 
 
 def test_kick_after_a_reached_stop_rolls_the_ball(cli, tmp_path):
-    code, out, err = cli("walk", "--robot", "thesis10",
-                         "--ball", "1.1", "0", "--kick", "--results", tmp_path)
+    no_film = tmp_path / "no-film.yaml"  # the kick is scored from run.json and ticks.csv
+    no_film.write_text("walk:\n  gif_fps: 0\n")
+    code, out, err = cli("walk", "--robot", "thesis10", "--ball", "1.1", "0", "--kick",
+                         "--results", tmp_path / "r", "--config", no_film)
     assert code == 0, err
-    (folder,) = tmp_path.glob("walk-tables-sagittal-*")
+    (folder,) = (tmp_path / "r").glob("walk-tables-sagittal-*")
     info = json.loads((folder / "run.json").read_text())
     assert info["outcome"] == "reached" and 0.05 <= info["stop_gap_m"] <= 0.30
     assert not info["ball_touched"]  # the stop is scored before the kick
