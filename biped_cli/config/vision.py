@@ -87,6 +87,14 @@ class VisionConfig:
                                         "synthesised view", "measured")
     region_target_px: int = _f(160, "candidate regions are resized so the object is this wide",
                                "measured")
+    region_retry_px: tuple[float, ...] = _f((80.0,), "when a region does not verify at "
+                                            "region_target_px, it is described again at "
+                                            "each of these widths (px): a small blurred "
+                                            "ball upscaled less keeps corners; empty: no "
+                                            "retry", "measured, docs/vision.md")
+    region_retry_min_ncc: float = _f(0.62, "least correlation a region described again at a "
+                                     "region_retry_px width must reach (its fewer pixels let "
+                                     "chance patterns correlate more)", "measured")
     work_max_px: int = _f(640, "detection works on the frame scaled down so its longer side is "
                           "at most this (px); results are in the frame's own pixels, and the "
                           "time per frame is bounded whatever the photo's size", "measured")
@@ -241,6 +249,12 @@ class VisionConfig:
         if not self.view_scales or any(not 0 < s <= 4 for s in self.view_scales):
             problems.append(f"vision.view_scales must be non-empty, each in (0, 4], got "
                             f"{self.view_scales}")
+        if any(not 16 <= t <= 1024 for t in self.region_retry_px):
+            problems.append(f"vision.region_retry_px must each be in [16, 1024], got "
+                            f"{self.region_retry_px}")
+        if not -1.0 <= self.region_retry_min_ncc <= 1.0:
+            problems.append(f"vision.region_retry_min_ncc must be in [-1, 1], got "
+                            f"{self.region_retry_min_ncc}")
         if self.contrast_peaks < 0 or self.contrast_peak_min < 0:
             problems.append("vision.contrast_peaks and vision.contrast_peak_min must be >= 0")
         return problems

@@ -9,6 +9,8 @@ Otherwise the answer is None, never a guess.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import cv2
 import numpy as np
 
@@ -115,9 +117,27 @@ def _verify_view(ref, pts, pairs, gray, cfg: VisionConfig, size_range, view: int
 
 def search_region(ref: Reference, det, gray: np.ndarray, box, cfg: VisionConfig) -> dict | None:
     """Describe one region (x, y, w, h) afresh, resized so a ball filling it is
-    ``region_target_px`` wide, and verify; the result in frame pixels, or None."""
+    ``region_target_px`` wide, and verify; the result in frame pixels, or None.
+
+    When that fails, the region is described again at each ``region_retry_px`` width: a
+    small, motion-blurred ball upscaled to the full width keeps its blur, widened with it,
+    and ORB finds no corners on it; less upscaled, its panels stay sharp enough. A smaller
+    region has fewer pixels to correlate, so a retry must correlate at least
+    ``region_retry_min_ncc`` (chance patterns reach ``min_ncc`` more easily there)."""
+    found = _search_region_at(ref, det, gray, box, cfg, cfg.region_target_px)
+    if found is None and cfg.region_retry_px:
+        strict = replace(cfg, min_ncc=max(cfg.min_ncc, cfg.region_retry_min_ncc))
+        for target in cfg.region_retry_px:
+            found = _search_region_at(ref, det, gray, box, strict, target)
+            if found is not None:
+                break
+    return found
+
+
+def _search_region_at(ref: Reference, det, gray: np.ndarray, box, cfg: VisionConfig,
+                      target: float) -> dict | None:
     x, y, w, h = box
-    scale = float(np.clip(cfg.region_target_px / max(w, h), 0.5, 6.0))
+    scale = float(np.clip(target / max(w, h), 0.5, 6.0))
     crop = gray[y:y + h, x:x + w]
     interp = cv2.INTER_CUBIC if scale > 1 else cv2.INTER_AREA
     crop = cv2.resize(crop, None, fx=scale, fy=scale, interpolation=interp)
