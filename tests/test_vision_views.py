@@ -125,3 +125,30 @@ def test_a_png_or_a_small_jpeg_is_read_whole(tmp_path):
         cv2.imwrite(str(tmp_path / name), img)
         image, size = detection_run.read_scene(tmp_path / name, 1280)
         assert image.shape[:2] == (480, 640) and size == (640, 480)
+
+
+def test_the_disc_fit_finds_a_speckled_ball_half_a_radius_off():
+    """A ball-probability map speckled like gravel's: the disc holding the most ball is the
+    ball, found from an estimate half a radius off, and None when it cannot hold the matches."""
+    rng = np.random.default_rng(4)
+    yy, xx = np.mgrid[0:120, 0:120]
+    ball = np.hypot(xx - 62.0, yy - 55.0) < 24.0
+    prob = np.where(ball, 200.0, 60.0) + rng.normal(0, 60, ball.shape)
+    prob = np.clip(prob, 0, 255).astype(np.float32)
+    (u, v), r, score = ballmask.fit_disc(prob, (74.0, 55.0), 24.0, 0.8, (0.85, 1.2))
+    assert math.hypot(u - 62.0, v - 55.0) < 0.1 * 24.0 and abs(r / 24.0 - 1) < 0.1
+    assert score > 0.3
+    far = np.array([[5.0, 5.0], [115.0, 115.0]])  # matched points no disc of this size holds
+    assert ballmask.fit_disc(prob, (74.0, 55.0), 24.0, 0.8, (0.85, 1.2), far) is None
+
+
+def test_a_region_is_described_again_smaller_only_when_the_first_width_fails(monkeypatch):
+    from biped_cli.vision import matching
+
+    widths = []
+    monkeypatch.setattr(matching, "_search_region_at",
+                        lambda ref, det, gray, box, cfg, target: widths.append(
+                            (target, cfg.min_ncc)))
+    matching.search_region(None, None, None, (0, 0, 50, 50), CFG)
+    assert widths == [(CFG.region_target_px, CFG.min_ncc),
+                      *((t, CFG.region_retry_min_ncc) for t in CFG.region_retry_px)]

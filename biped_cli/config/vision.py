@@ -127,6 +127,11 @@ class VisionConfig:
                           "rim on a ball-vs-ground colour model learnt around the detection) "
                           "or grey (grey-level edges); colour falls back to grey",
                           "measured, docs/vision.md")
+    disc_fallback_ncc: float = _f(0.82, "when the colour outline's edges give no outline, "
+                                  "a fit correlating under this takes the disc of the most "
+                                  "ball-like colour instead (a fit correlating better is "
+                                  "nearer the reference's side: its own centre is kept)",
+                                  "measured, docs/vision.md")
     trusted_ncc: float = _f(0.85, "the fitted centre is kept, not refined on the outline, when "
                             "the warped reference correlates at least this well (the scene "
                             "shows the reference's side)", "measured")

@@ -27,6 +27,7 @@ _WORK_RADIUS_PX = 24.0  # the crop is scaled so the ball's radius is this many p
 _INNER = 0.45  # ball sample: within this many radii of the (possibly off) centre
 _RING = (1.7, 2.4)  # ground sample: this ring, in radii
 _BINS = (10, 12, 12)  # Lab histogram bins (L, a, b)
+_MIN_DISC = 0.2  # least disc score (mean probability inside minus outside) to trust it
 
 
 def _histogram(lab: np.ndarray, mask: np.ndarray) -> np.ndarray:
@@ -78,9 +79,58 @@ def ball_probability(frame_bgr: np.ndarray, centre_px, radius_px: float, inside_
     return (255.0 * prob).astype(np.float32), s, (x0, y0)
 
 
+def fit_disc(prob: np.ndarray, centre, radius: float, search: float, radius_range,
+             inside=None, ring: float = 1.35):
+    """The disc (centre, radius, score) on a ball-probability map that best holds the ball:
+    mean probability inside it minus that in the ring just outside (out to ``ring`` radii),
+    over centres within ``search`` radii and radii within ``radius_range`` (multiples of
+    radius), all in the map's pixels; None when no disc holds the matched points ``inside``.
+
+    A region score, not an edge score: on gravel or carpet the map is speckled, and an edge
+    search follows the speckle, while the mean over a disc averages it away."""
+    h, w = prob.shape
+    p = prob.astype(np.float32) / 255.0
+    best = None
+    step = max(1.0, 0.06 * radius)
+    offs = np.arange(-search * radius, search * radius + 1e-9, step)
+    gx, gy = np.meshgrid(centre[0] + offs, centre[1] + offs)
+    cx, cy = gx.ravel(), gy.ravel()
+    ok = (cx >= 0) & (cx < w) & (cy >= 0) & (cy < h)
+    cx, cy = cx[ok], cy[ok]
+    ix, iy = np.round(cx).astype(int), np.round(cy).astype(int)
+    for rr in np.geomspace(radius_range[0], radius_range[1], 9) * radius:
+        k_in, k_ring = _disc_kernels(rr, ring)
+        s_in = cv2.filter2D(p, -1, k_in, borderType=cv2.BORDER_CONSTANT)
+        n_in = cv2.filter2D(np.ones_like(p), -1, k_in, borderType=cv2.BORDER_CONSTANT)
+        s_out = cv2.filter2D(p, -1, k_ring, borderType=cv2.BORDER_CONSTANT)
+        n_out = cv2.filter2D(np.ones_like(p), -1, k_ring, borderType=cv2.BORDER_CONSTANT)
+        score = s_in / np.maximum(n_in, 1e-6) - s_out / np.maximum(n_out, 1e-6)
+        score[(n_in < 0.5 * k_in.sum()) | (n_out < 0.3 * k_ring.sum())] = -np.inf
+        sc = score[iy, ix]
+        if inside is not None and len(inside):
+            reach = np.hypot(cx[:, None] - inside[None, :, 0], cy[:, None] - inside[None, :, 1])
+            sc = np.where(reach.max(axis=1) <= rr + 1.5, sc, -np.inf)
+        i = int(np.argmax(sc))
+        if np.isfinite(sc[i]) and (best is None or sc[i] > best[2]):
+            best = ((float(cx[i]), float(cy[i])), float(rr), float(sc[i]))
+    return best
+
+
+def _disc_kernels(r: float, ring: float):
+    """A disc of radius r and the ring from r to ring * r, as 0/1 float kernels."""
+    n = int(np.ceil(ring * r)) + 1
+    yy, xx = np.mgrid[-n:n + 1, -n:n + 1].astype(np.float32)
+    d = np.hypot(xx, yy)
+    return (d <= r).astype(np.float32), ((d > r) & (d <= ring * r)).astype(np.float32)
+
+
 def refine_on_colour(frame_bgr: np.ndarray, f: float, centre_px, radius_px: float,
-                     search: float, radius_range, inside_px=None):
+                     search: float, radius_range, inside_px=None, disc_fallback: bool = False):
     """Centre and radius (work px) of the outline on the ball-probability map, or None.
+
+    The outline is searched on the map's edges; with ``disc_fallback``, when no edge outline
+    stands out, the disc holding the most ball-like pixels (``fit_disc``) is taken, refined
+    by a narrow edge search from it.
 
     frame_bgr is the frame at its own size and f the work pixels per frame pixel; centre_px,
     radius_px and inside_px (the matched points) are in work pixels, as is the answer.
@@ -91,9 +141,16 @@ def refine_on_colour(frame_bgr: np.ndarray, f: float, centre_px, radius_px: floa
         return None
     prob, s, (x0, y0) = got
     to_crop = lambda p: (np.asarray(p, np.float64) / f - (x0, y0)) * s  # noqa: E731
-    refined = refine_centre(prob, to_crop(centre_px), radius_px / f * s, search, None,
-                            radius_range=radius_range,
-                            inside_px=None if inside_px is None else to_crop(inside_px))
+    inside = None if inside_px is None else to_crop(inside_px)
+    c0, r0 = to_crop(centre_px), radius_px / f * s
+    refined = refine_centre(prob, c0, r0, search, None, radius_range=radius_range,
+                            inside_px=inside)
+    if refined is None and disc_fallback:
+        disc = fit_disc(prob, c0, r0, search, radius_range, inside)
+        if disc is not None and disc[2] >= _MIN_DISC:  # the edge search, narrowed, from it
+            refined = refine_centre(prob, disc[0], disc[1], 0.25, None,
+                                    radius_range=(0.9, 1.1), inside_px=inside,
+                                    min_contrast=1.0) or disc[:2]
     if refined is None:
         return None
     (u, v), r = refined

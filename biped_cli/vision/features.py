@@ -245,7 +245,8 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
         refined = None
         if cfg.outline_cue == "colour":
             refined = refine_on_colour(as_bgr(scene_bgr, "scene"), f, centre, radius,
-                                       cfg.outline_search, rr, inside)
+                                       cfg.outline_search, rr, inside,
+                                       disc_fallback=found["ncc"] < cfg.disc_fallback_ncc)
             placed = "colour outline"
         if refined is None:
             refined = refine_centre(gray, centre, radius, cfg.outline_search, focal,
