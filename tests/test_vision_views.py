@@ -147,8 +147,29 @@ def test_a_region_is_described_again_smaller_only_when_the_first_width_fails(mon
 
     widths = []
     monkeypatch.setattr(matching, "_search_region_at",
-                        lambda ref, det, gray, box, cfg, target: widths.append(
-                            (target, cfg.min_ncc)))
+                        lambda ref, det, gray, box, cfg, target, own_only=False:
+                        widths.append((target, cfg.min_ncc)))
     matching.search_region(None, None, None, (0, 0, 50, 50), CFG)
     assert widths == [(CFG.region_target_px, CFG.min_ncc),
                       *((t, CFG.region_retry_min_ncc) for t in CFG.region_retry_px)]
+    widths.clear()
+    matching.search_region(None, None, None, (0, 0, 50, 50), CFG, own_only=True)
+    assert widths == [(CFG.region_target_px, CFG.min_ncc)]  # the quick look: one width
+
+
+def test_the_quick_look_at_a_region_fits_the_reference_alone():
+    """own_only: the reference's own points only, at one width (no views, no retry)."""
+    from biped_cli.vision import matching
+
+    centre, radius = (300.0, 220.0), 30.0
+    gray = cv2.cvtColor(_ball_on("grass", radius, centre), cv2.COLOR_BGR2GRAY)
+    ref = vision.prepare_reference(load_reference(CFG), CFG)
+    side = int(2.6 * radius) + 4
+    box = (int(centre[0] - side / 2), int(centre[1] - side / 2), side, side)
+    found = matching.search_region(ref, vision.make_detector(CFG.detector, CFG.n_scene_points),
+                                   gray, box, CFG, own_only=True)
+    assert found is not None and found["view"] == 0
+    assert (ref.view_of[found["pairs"][:, 0]] == 0).all()
+    a = found["affine"]
+    fitted = a[:, :2] @ ref.centre + a[:, 2]
+    assert math.hypot(*(fitted - centre)) < 0.15 * radius

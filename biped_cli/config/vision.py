@@ -92,9 +92,11 @@ class VisionConfig:
                                             "each of these widths (px): a small blurred "
                                             "ball upscaled less keeps corners; empty: no "
                                             "retry", "measured, docs/vision.md")
-    region_retry_min_ncc: float = _f(0.62, "least correlation a region described again at a "
+    region_retry_min_ncc: float = _f(0.65, "least correlation a region described again at a "
                                      "region_retry_px width must reach (its fewer pixels let "
                                      "chance patterns correlate more)", "measured")
+    region_retry_min_inliers: int = _f(8, "fewest inliers a region described again at a "
+                                       "region_retry_px width must have", "measured")
     work_max_px: int = _f(640, "detection works on the frame scaled down so its longer side is "
                           "at most this (px); results are in the frame's own pixels, and the "
                           "time per frame is bounded whatever the photo's size", "measured")
@@ -257,6 +259,9 @@ class VisionConfig:
         if any(not 16 <= t <= 1024 for t in self.region_retry_px):
             problems.append(f"vision.region_retry_px must each be in [16, 1024], got "
                             f"{self.region_retry_px}")
+        if self.region_retry_min_inliers < 3:
+            problems.append(f"vision.region_retry_min_inliers must be >= 3, got "
+                            f"{self.region_retry_min_inliers}")
         if not -1.0 <= self.region_retry_min_ncc <= 1.0:
             problems.append(f"vision.region_retry_min_ncc must be in [-1, 1], got "
                             f"{self.region_retry_min_ncc}")

@@ -139,9 +139,17 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
                                                          3.4 * cand.radius_px))
         if found is not None and found["ncc"] >= cfg.trusted_ncc:
             return found, _clip(cand.box, w, h), "vote peak, whole-frame points"
-    pairs = np.concatenate([pairs, match(ref, desc, cfg, "synthesised")])
     region_det = make_detector(cfg.detector, cfg.n_scene_points)
     small = 2.6 * cfg.region_max_radius_px  # widest region worth describing afresh
+    blob_boxes = contrast_blobs(gray, cfg) if blobs else []
+    # Likewise a small ball showing the reference's side is a contrast blob whose region
+    # verifies on the reference's own points alone, at a trusted correlation.
+    for box in blob_boxes:
+        if max(box[2:]) <= small:
+            found = search_region(ref, region_det, gray, box, cfg, own_only=True)
+            if found is not None and found["ncc"] >= cfg.trusted_ncc:
+                return found, box, "contrast blob, region described afresh"
+    pairs = np.concatenate([pairs, match(ref, desc, cfg, "synthesised")])
     tried = []
     for cand in vote_candidates(ref, pts, pairs, gray.shape, cfg):
         r = cand.radius_px
@@ -157,7 +165,7 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
             if found is not None:
                 return found, box, "vote peak, region described afresh"
             tried.append(cand)
-    for box in _region_candidates(gray, cfg) if blobs else ():
+    for box in _region_candidates(gray, cfg, blob_boxes) if blobs else ():
         x, y, bw, bh = box
         centre = np.array([x + bw / 2.0, y + bh / 2.0])
         if max(bw, bh) > small or any(
@@ -170,9 +178,9 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
     return None
 
 
-def _region_candidates(gray: np.ndarray, cfg: VisionConfig):
+def _region_candidates(gray: np.ndarray, cfg: VisionConfig, blob_boxes):
     """The contrast blobs, then (only if none verified) the contrast peaks."""
-    yield from contrast_blobs(gray, cfg)
+    yield from blob_boxes
     yield from contrast_peaks(gray, cfg)
 
 

@@ -115,18 +115,24 @@ def _verify_view(ref, pts, pairs, gray, cfg: VisionConfig, size_range, view: int
                 view=view)
 
 
-def search_region(ref: Reference, det, gray: np.ndarray, box, cfg: VisionConfig) -> dict | None:
+def search_region(ref: Reference, det, gray: np.ndarray, box, cfg: VisionConfig,
+                  own_only: bool = False) -> dict | None:
     """Describe one region (x, y, w, h) afresh, resized so a ball filling it is
     ``region_target_px`` wide, and verify; the result in frame pixels, or None.
+
+    ``own_only``: match and fit the reference's own points only, at that one width (the
+    quick look for a ball showing the reference's side).
 
     When that fails, the region is described again at each ``region_retry_px`` width: a
     small, motion-blurred ball upscaled to the full width keeps its blur, widened with it,
     and ORB finds no corners on it; less upscaled, its panels stay sharp enough. A smaller
     region has fewer pixels to correlate, so a retry must correlate at least
-    ``region_retry_min_ncc`` (chance patterns reach ``min_ncc`` more easily there)."""
-    found = _search_region_at(ref, det, gray, box, cfg, cfg.region_target_px)
-    if found is None and cfg.region_retry_px:
-        strict = replace(cfg, min_ncc=max(cfg.min_ncc, cfg.region_retry_min_ncc))
+    ``region_retry_min_ncc`` with ``region_retry_min_inliers`` inliers (chance patterns
+    reach ``min_ncc`` more easily there)."""
+    found = _search_region_at(ref, det, gray, box, cfg, cfg.region_target_px, own_only)
+    if found is None and cfg.region_retry_px and not own_only:
+        strict = replace(cfg, min_ncc=max(cfg.min_ncc, cfg.region_retry_min_ncc),
+                         min_inliers=max(cfg.min_inliers, cfg.region_retry_min_inliers))
         for target in cfg.region_retry_px:
             found = _search_region_at(ref, det, gray, box, strict, target)
             if found is not None:
@@ -135,7 +141,7 @@ def search_region(ref: Reference, det, gray: np.ndarray, box, cfg: VisionConfig)
 
 
 def _search_region_at(ref: Reference, det, gray: np.ndarray, box, cfg: VisionConfig,
-                      target: float) -> dict | None:
+                      target: float, own_only: bool = False) -> dict | None:
     x, y, w, h = box
     scale = float(np.clip(target / max(w, h), 0.5, 6.0))
     crop = gray[y:y + h, x:x + w]
@@ -145,7 +151,8 @@ def _search_region_at(ref: Reference, det, gray: np.ndarray, box, cfg: VisionCon
     if desc is None or len(pts) < cfg.min_inliers:
         return None
     side = max(crop.shape)  # the region was cut around one candidate: the ball roughly fills it
-    found = verify(ref, pts, match(ref, desc, cfg), crop, cfg, (0.3 * side, 1.6 * side))
+    found = verify(ref, pts, match(ref, desc, cfg, "own" if own_only else "all"), crop, cfg,
+                   (0.3 * side, 1.6 * side), views=1 if own_only else None)
     if found is None:
         return None
     # Back to frame pixels: undo the resize, then the crop offset.
