@@ -173,3 +173,12 @@ def test_the_quick_look_at_a_region_fits_the_reference_alone():
     a = found["affine"]
     fitted = a[:, :2] @ ref.centre + a[:, 2]
     assert math.hypot(*(fitted - centre)) < 0.15 * radius
+
+
+def test_the_retry_settings_are_checked():
+    bad = replace(CFG, region_retry_px=(5.0,), region_retry_min_ncc=2.0,
+                  region_retry_min_inliers=2)
+    problems = " ".join(bad.validate())
+    for name in ("region_retry_px", "region_retry_min_ncc", "region_retry_min_inliers"):
+        assert f"vision.{name}" in problems
+    assert not replace(CFG, region_retry_px=()).validate()
