@@ -16,7 +16,9 @@ a robust affine fit, the reference outline mapped into the scene — runs here a
    region is described afresh, resized so the ball is ``region_target_px`` wide, and verified.
 4. Then the high-contrast blobs and the centre-surround contrast peaks are searched the same
    way (small far balls that the whole frame's points miss), and then the frame at the other
-   ``search_scales``.
+   ``search_scales``. A small blob whose region verifies on the reference's own points at a
+   trusted correlation is taken before the synthesised views are matched at all (the quick
+   look, as for the first vote peak).
 5. The centre is refined on the ball's outline — on a colour model of the ball against its
    ground (``biped_cli.vision.ballmask``), else on grey-level edges
    (``biped_cli.vision.silhouette``) — since the reference shows one side of the ball and the
