@@ -16,7 +16,9 @@ a robust affine fit, the reference outline mapped into the scene — runs here a
    region is described afresh, resized so the ball is ``region_target_px`` wide, and verified.
 4. Then the high-contrast blobs and the centre-surround contrast peaks are searched the same
    way (small far balls that the whole frame's points miss), and then the frame at the other
-   ``search_scales``.
+   ``search_scales``. A small blob whose region verifies on the reference's own points at a
+   trusted correlation is taken before the synthesised views are matched at all (the quick
+   look, as for the first vote peak).
 5. The centre is refined on the ball's outline — on a colour model of the ball against its
    ground (``biped_cli.vision.ballmask``), else on grey-level edges
    (``biped_cli.vision.silhouette``) — since the reference shows one side of the ball and the
@@ -139,9 +141,17 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
                                                          3.4 * cand.radius_px))
         if found is not None and found["ncc"] >= cfg.trusted_ncc:
             return found, _clip(cand.box, w, h), "vote peak, whole-frame points"
-    pairs = np.concatenate([pairs, match(ref, desc, cfg, "synthesised")])
     region_det = make_detector(cfg.detector, cfg.n_scene_points)
     small = 2.6 * cfg.region_max_radius_px  # widest region worth describing afresh
+    blob_boxes = contrast_blobs(gray, cfg) if blobs else []
+    # Likewise a small ball showing the reference's side is a contrast blob whose region
+    # verifies on the reference's own points alone, at a trusted correlation.
+    for box in blob_boxes:
+        if max(box[2:]) <= small:
+            found = search_region(ref, region_det, gray, box, cfg, own_only=True)
+            if found is not None and found["ncc"] >= cfg.trusted_ncc:
+                return found, box, "contrast blob, region described afresh"
+    pairs = np.concatenate([pairs, match(ref, desc, cfg, "synthesised")])
     tried = []
     for cand in vote_candidates(ref, pts, pairs, gray.shape, cfg):
         r = cand.radius_px
@@ -157,7 +167,7 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
             if found is not None:
                 return found, box, "vote peak, region described afresh"
             tried.append(cand)
-    for box in _region_candidates(gray, cfg) if blobs else ():
+    for box in _region_candidates(gray, cfg, blob_boxes) if blobs else ():
         x, y, bw, bh = box
         centre = np.array([x + bw / 2.0, y + bh / 2.0])
         if max(bw, bh) > small or any(
@@ -170,9 +180,9 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
     return None
 
 
-def _region_candidates(gray: np.ndarray, cfg: VisionConfig):
+def _region_candidates(gray: np.ndarray, cfg: VisionConfig, blob_boxes):
     """The contrast blobs, then (only if none verified) the contrast peaks."""
-    yield from contrast_blobs(gray, cfg)
+    yield from blob_boxes
     yield from contrast_peaks(gray, cfg)
 
 
@@ -245,7 +255,8 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
         refined = None
         if cfg.outline_cue == "colour":
             refined = refine_on_colour(as_bgr(scene_bgr, "scene"), f, centre, radius,
-                                       cfg.outline_search, rr, inside)
+                                       cfg.outline_search, rr, inside,
+                                       disc_fallback=found["ncc"] < cfg.disc_fallback_ncc)
             placed = "colour outline"
         if refined is None:
             refined = refine_centre(gray, centre, radius, cfg.outline_search, focal,
