@@ -19,10 +19,11 @@ run: $(STAMP)
 
 ## test: create/update the environment with test extras and run the test suite, on
 ## TEST_JOBS processes (pytest-xdist; CI's machine has 2 cores), a test file to a process so
-## each module-scoped fixture is built once; TEST_JOBS=0 runs it in this process
+## each module-scoped fixture is built once; TEST_JOBS=0 runs it in this process. The Ray
+## cluster tests are test-cluster's (they need its extra; with it installed they would run twice)
 TEST_JOBS ?= 2
 test: $(STAMP)
-	$(BIN)/python -m pytest -n $(TEST_JOBS) --dist loadfile
+	$(BIN)/python -m pytest -n $(TEST_JOBS) --dist loadfile -m 'not cluster'
 
 ## test-cluster: add the cluster extra (Ray) and run the two-node Ray cluster test (root, unshare)
 test-cluster: $(STAMP)
