@@ -3,8 +3,9 @@
     python benchmarks/approach.py [--episodes 60] [--jobs 2] [--seed 0] [--variant thesis]
                                   [--positions 20] [--out results/bench_approach.json]
 
-For each ball position (drawn from a seed no setting was tuned on: 0.7-4 m, bearings -40..40
-deg, four of them 0.7-1.0 m) it walks, with vision and the robot's own noisy sensors:
+For each ball position (``experiments.approachstudy.positions``, the approach study's: drawn
+from a seed no setting was tuned on, 0.7-4 m, bearings -40..40 deg, four of them 0.7-1.0 m)
+it walks, with vision and the robot's own noisy sensors:
 
 * the **hand rule**: the whole free walk as ``biped walk --robot biped12 --approach rule``
   (``locomotion.freemission.free_walk``);
@@ -34,22 +35,13 @@ from joblib import Parallel, delayed
 
 from biped_cli.config import resolve
 from biped_cli.experiments.approach import run_phase
+from biped_cli.experiments.approachstudy import positions
 from biped_cli.experiments.detection import load_reference
 from biped_cli.learning.approach import ApproachTask, rule_action
 from biped_cli.locomotion.approach import ApproachWorld
 from biped_cli.locomotion.freemission import MOVED_M, free_walk
 
 NEAR_M = 0.3  # decisions this close to the aim are "near the ball"
-
-
-def positions(n: int) -> list[tuple[float, float]]:
-    """``n`` held-out balls: four at 0.7-1.0 m, the rest 1.0-4.0 m, bearings -40..40 deg."""
-    rng = np.random.default_rng(1717)
-    near = min(4, n)
-    dist = np.concatenate([rng.uniform(0.7, 1.0, near), rng.uniform(1.0, 4.0, n - near)])
-    bearing = rng.uniform(-40.0, 40.0, n)
-    return [(round(d * math.cos(math.radians(b)), 3), round(d * math.sin(math.radians(b)), 3))
-            for d, b in zip(dist, bearing)]
 
 
 def _figures(r, aim: float) -> dict:

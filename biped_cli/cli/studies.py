@@ -26,14 +26,24 @@ def reproduce(
             metavar="STUDY",
             help="all (thesis + forgetting), thesis (the chapter-9 grid), forgetting (the "
             "agent variants) or walk (chapter 8: biped walk over 20 ball positions x seeds x "
-            "tables/gait; not in all: ~2 min per seed on 2 cores).",
+            "tables/gait; not in all: ~2 min per seed on 2 cores) or approach (chapter 8: "
+            "biped12's approach learned against the hand rule on 20 held-out positions x "
+            "seeds; ~2 min per position and seed).",
         ),
     ] = "all",
     walk_positions: Annotated[
         int | None,
         typer.Option(
             min=1, max=20, metavar="N",
-            help="The walk study's N nearest ball positions [default: all 20].",
+            help="The walk or approach study's first N ball positions [default: all 20].",
+            show_default=False,
+        ),
+    ] = None,
+    approach_episodes: Annotated[
+        int | None,
+        typer.Option(
+            min=1, max=10_000, metavar="N",
+            help="The approach study's learning episodes per walk [default: 60].",
             show_default=False,
         ),
     ] = None,
@@ -74,7 +84,8 @@ def reproduce(
 ) -> None:
     """Run the thesis's grid (3 joints x 6 stride counts x learning, execution) and the report.
 
-    --study walk runs the chapter-8 walks instead (README "The walk").
+    --study walk runs the chapter-8 walks instead (README "The walk"), --study approach the
+    learned approach against the hand rule (README "The approach, learned").
     """
     from biped_cli.experiments.sweep import SweepOptions
     from biped_cli.studies.reproduce import reproduce as run_sweep
@@ -90,6 +101,7 @@ def reproduce(
         address=address,
         workbooks=workbooks,
         walk_positions=walk_positions,
+        approach_episodes=approach_episodes,
         command=_command_line(),
     )
     where = report_dir or results / "report"

@@ -45,6 +45,13 @@ def task_fingerprint(config: Config, task: ApproachTask) -> str:
                        walk, {"reward_rate": config.reward_rate})
 
 
+def approach_folder(config: Config, xy, episodes: int) -> str:
+    """The learned approach's walk folder: the free walk's name with ``approach-e<N>`` after
+    the guide (N learning episodes), so a walk of other episodes has a folder of its own."""
+    g = config.walk.guide_mode
+    return folder_name(config, xy).replace(f"-{g}-", f"-{g}-approach-e{episodes}-", 1)
+
+
 def stored_table(store: LookupStore, key: Key, task: ApproachTask, episodes: int,
                  seed: int) -> LookupTable | None:
     """This seed's sound table of the task's shape, or None (then it is learned again)."""
@@ -61,12 +68,12 @@ def stored_table(store: LookupStore, key: Key, task: ApproachTask, episodes: int
 
 
 def _story(run: ApproachRun | None, approach: str, scenario: str, episodes: int,
-           seconds: float, task: ApproachTask, walk: ApproachRun) -> dict:
+           seconds: float, task: ApproachTask, walk: ApproachRun, rate: float) -> dict:
     ep = walk.episodes[0]
     story = {"approach": approach, "approach_scenario": scenario,
              "approach_episodes": episodes, "approach_learning_s": seconds,
              "approach_bin_m": task.bin_m, "approach_start_m": task.start_m,
-             "approach_steps_m": list(task.steps_m),
+             "approach_steps_m": list(task.steps_m), "approach_reward_rate": rate,
              "approach_decisions": [{"remaining_m": round(d.remaining_m, 4),
                                      "state": d.state, "action": task.label(d.action)}
                                     for d in ep.decisions],
@@ -111,7 +118,8 @@ def _approach(world: ApproachWorld, config: Config, task: ApproachTask, store: L
     seconds = time.perf_counter() - t0
     say(f"approach: {approach} the table of scenario {scenario} in {seconds:.1f} s")
     walked = run_phase(world, config, task, 1, "execution", table)
-    story = _story(learned, approach, scenario, task.episodes, seconds, task, walked)
+    story = _story(learned, approach, scenario, task.episodes, seconds, task, walked,
+                   config.reward_rate)
     return walked.episodes[0].result, walked, learned, story, key
 
 
@@ -126,9 +134,8 @@ def run_approach_walk(config: Config, req, xy, say, progress=None,
     store.check()
     results = ensure_writable(req.results)
     started, timings = now(), {}
-    w, seed = config.walk, config.run.seed
-    folder = results / folder_name(config, xy).replace(f"-{w.guide_mode}-",
-                                                       f"-{w.guide_mode}-approach-", 1)
+    seed = config.run.seed
+    folder = results / approach_folder(config, xy, task.episodes)
     info = free_info(config, xy, say)
     with ApproachWorld(config, xy, load_reference(config.vision), task) as world:
         result, walked, learned, story, key = _approach(world, config, task, store, say,

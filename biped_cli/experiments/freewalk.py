@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import time
 from pathlib import Path
 
@@ -79,6 +80,18 @@ def write_free_files(tmp: Path, config: Config, result, xy) -> None:
                        w.stop_band_m)
 
 
+NEAR_M = 0.6  # the touchdowns the approach report shows: this close to the stop pose
+
+
+def rule_remaining(result: FreeWalkResult) -> list[float]:
+    """The hand rule's last touchdowns: the robot's estimate at each of the distance left to
+    the stop pose (m), from the first within ``NEAR_M`` on (what the approach report sets
+    beside the learned approach's decisions)."""
+    gaps = [s.est_gap_m for s in result.strides if math.isfinite(s.est_gap_m)]
+    first = next((i for i, g in enumerate(gaps) if g <= NEAR_M), len(gaps))
+    return [round(float(g), 4) for g in gaps[first:]]
+
+
 def run_free_walk(config: Config, req, xy, push_ns: float | None, say) -> tuple[Path, dict]:
     """The free walk mission; (folder, run.json record)."""
     results = ensure_writable(req.results)
@@ -87,7 +100,7 @@ def run_free_walk(config: Config, req, xy, push_ns: float | None, say) -> tuple[
     info = {**free_info(config, xy, say), "approach": "rule"}
     result = free_walk(config, xy, load_reference(config.vision), push_ns)
     timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
-    info.update(result_info(result))
+    info.update(result_info(result), approach_remaining_m=rule_remaining(result))
     with atomic_dir(folder) as tmp:
         t0 = time.perf_counter()
         write_free_files(tmp, config, result, xy)

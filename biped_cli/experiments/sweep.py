@@ -30,7 +30,8 @@ log = logging.getLogger(__name__)
 STRIDES = (25, 50, 75, 100, 150, 200)
 WORKBOOK_CHOICES = ("all", "first", "none")
 WALK_POSITIONS = 20  # the walk study's ball positions (experiments.walkstudy.GAPS_M)
-STUDIES = ("all", "thesis", "forgetting", "walk")  # all: thesis + forgetting (walks are slow)
+# all: thesis + forgetting (walks are slow); approach: the learned approach against the rule
+STUDIES = ("all", "thesis", "forgetting", "walk", "approach")
 
 
 class SweepError(BipedError):
@@ -85,6 +86,7 @@ class SweepOptions:
     joints: tuple[str, ...] | None = None  # default: every joint of the config
     strides: tuple[int, ...] = STRIDES
     walk_positions: int | None = None  # the walk study's N nearest positions (None: all 20)
+    approach_episodes: int | None = None  # the approach study's learning episodes (None: 60)
     command: str = ""
 
 
@@ -142,7 +144,7 @@ def _check_size(config: Config, opts: SweepOptions, design: StudyDesign) -> None
         n += opts.seeds * len(opts.joints or config.joints)
     if opts.study in ("all", "forgetting"):
         n += opts.forgetting_seeds * len(design.variants) * len(design.scenarios)
-    if opts.study == "walk":
+    if opts.study in ("walk", "approach"):
         n += opts.seeds * min(opts.walk_positions or WALK_POSITIONS, WALK_POSITIONS)
     check_sweep_size(n, f"--study {opts.study} with --seeds {opts.seeds}" + (
         f" and --forgetting-seeds {opts.forgetting_seeds}" if opts.study == "all" else ""))
@@ -168,6 +170,12 @@ def plan(config: Config, opts: SweepOptions, design: StudyDesign | None = None) 
         seeded = [(_with_seed(config, s), seed_dir(opts.results, s))
                   for s in seeds_of(config, opts.seeds)]
         tasks += walk_tasks(seeded, opts.walk_positions)
+    if opts.study == "approach":
+        from biped_cli.experiments.approachstudy import approach_tasks
+
+        seeded = [(_with_seed(config, s), seed_dir(opts.results, s))
+                  for s in seeds_of(config, opts.seeds)]
+        tasks += approach_tasks(seeded, opts.walk_positions, opts.approach_episodes)
     seen: set[Path] = set()
     unique = []
     for task in tasks:

@@ -35,6 +35,7 @@ from biped_cli.config.limits import check_walk_size
 from biped_cli.experiments.runfolder import read_run
 from biped_cli.experiments.scenario import detection_folder
 from biped_cli.experiments.walk import WalkRequest, folder_name, run_walk
+from biped_cli.learning.approach import ApproachTask
 
 START_TOE_M = 0.15  # the sole reaches 0.15 m ahead of the ankles, which stand at x = 0
 GAPS_M = tuple(float(d) for d in np.linspace(0.8, 3.0, 20))
@@ -61,6 +62,8 @@ class WalkSpec:
     results: Path
     store: Path
     phase: str = "walk"
+    approach: str = "rule"  # the free walk's approach: rule, or learned (the approach study)
+    approach_episodes: int | None = None  # learning episodes of a learned approach
 
     @property
     def free(self) -> bool:
@@ -70,6 +73,11 @@ class WalkSpec:
     @property
     def folder(self) -> Path:
         """The walk's run folder (named as ``biped walk`` names it)."""
+        if self.free and self.approach == "learned":
+            from biped_cli.experiments.approachwalk import approach_folder
+
+            return self.results / approach_folder(self.config, self.ball_xy,
+                                                  self.approach_episodes or ApproachTask().episodes)
         if self.free:
             from biped_cli.experiments.freewalk import folder_name as free_name
 
@@ -90,7 +98,8 @@ class WalkSpec:
 
     def run(self, command: str) -> None:
         """Walk; an outcome other than reached is a result here, not an error."""
-        req = WalkRequest(self.ball_xy, self.results, self.store, command or "biped reproduce")
+        req = WalkRequest(self.ball_xy, self.results, self.store, command or "biped reproduce",
+                          approach=self.approach, approach_episodes=self.approach_episodes)
         run_walk(self.config, req)
 
 

@@ -18,6 +18,7 @@ from biped_cli.experiments.runfolder import RUN_JSON, load_run
 from biped_cli.learning.records import DamagedRunError
 from biped_cli.outputs.plots import save_figure
 from biped_cli.report import walk_record
+from biped_cli.report.approach import approach_blocks
 from biped_cli.report.doc import Block, Figure, Heading, Para, Table
 from biped_cli.report.fmt import fixed, sci
 
@@ -216,7 +217,8 @@ def walk_blocks(results: Path, out: Path, damaged: list | None = None) -> list[B
     walk folders are appended to ``damaged``)."""
     loaded = load_walks(results, damaged)
     walks = [w for w in loaded if w.get("guide") == "sagittal"]
-    free = [w for w in loaded if _free(w)]
+    # the learned approach's walks have a section of their own (report.approach)
+    free = [w for w in loaded if _free(w) and w.get("approach") not in ("learned", "reused")]
     unguided = [w for w in loaded if not _free(w) and w.get("guide") == "none"]
     if not loaded:
         return []
@@ -228,6 +230,7 @@ def walk_blocks(results: Path, out: Path, damaged: list | None = None) -> list[B
         blocks.append(_unguided_table(unguided))
     if free:
         blocks.append(_free_table(free, band))
+    blocks += approach_blocks(loaded, out)
     return blocks + [_links(loaded, out)]
 
 

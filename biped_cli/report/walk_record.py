@@ -113,9 +113,40 @@ def _consistent(info: dict) -> str | None:
     return None
 
 
+_APPROACH_NUMBERS = {"stop_aim_m": (0.0, 1.0), "approach_bin_m": (1e-3, 1.0),
+                     "approach_start_m": (0.0, 10.0), "approach_reward_rate": (0.0, 100.0),
+                     "approach_learning_s": (0.0, 1e7)}
+MAX_DECISIONS = 10_000
+
+
+def _numbers(v: object, most: int) -> bool:
+    return isinstance(v, list) and len(v) <= most and all(_number(x) is not None for x in v)
+
+
+def _approach(info: dict) -> str | None:
+    """Faults of the keys the approach section reads (issue 17), where a walk has them."""
+    if info.get("approach") not in (None, "rule", "learned", "reused", "none"):
+        return f"'approach' is {info.get('approach')!r}, not rule, learned or reused"
+    for key, (lo, hi) in _APPROACH_NUMBERS.items():
+        v = info.get(key, lo)
+        if _number(v) is None or not lo <= v <= hi:
+            return f"{key!r} is not a finite number in [{lo:g}, {hi:g}]"
+    if not _whole(info.get("approach_episodes", 1), 1, 1_000_000):
+        return "'approach_episodes' is not a whole number >= 1"
+    for key in ("approach_remaining_m", "approach_steps_m"):
+        if not _numbers(info.get(key, []), MAX_DECISIONS):
+            return f"{key!r} is not a list of numbers"
+    ds = info.get("approach_decisions", [])
+    if not (isinstance(ds, list) and len(ds) <= MAX_DECISIONS and all(
+            isinstance(d, dict) and _number(d.get("remaining_m")) is not None
+            and isinstance(d.get("action"), str) for d in ds)):
+        return "'approach_decisions' is not a list of decisions (remaining_m, action)"
+    return None
+
+
 def problem(info: dict) -> str | None:
     """What is wrong with a walk's run.json for the report, None when it is usable."""
-    why = _head(info)
+    why = _head(info) or _approach(info)
     if why is not None or not (info.get("steps") or info["outcome"] in ("reached", "missed")):
         return why  # a walk that never walked is only counted
     return _walked(info) or _consistent(info)
