@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
 .PHONY: run test test-cluster lint bench bench-cluster configs clean wheel-check screenshots \
-	reproduce reproduce-walk walk-gif baseline
+	reproduce reproduce-walk reproduce-approach walk-gif baseline
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -53,6 +53,11 @@ reproduce: $(STAMP)
 ## reproduce-walk: the chapter-8 walk study (20 ball positions x tables/gait), then the report
 reproduce-walk: $(STAMP)
 	$(BIN)/biped reproduce --study walk
+
+## reproduce-approach: the learned approach against the hand rule (20 held-out balls x 5 seeds,
+## 60 learning episodes each; hours on 2 cores), then the report with its approach section
+reproduce-approach: $(STAMP)
+	$(BIN)/biped reproduce --study approach --seeds 5 --results results/approach
 
 ## walk-gif: regenerate docs/walk.gif (a walk to the ball at 1.5 m and the kick)
 walk-gif: $(STAMP)

@@ -23,13 +23,17 @@ EPISODES = "2"
 
 def test_states_bin_the_remaining_distance_with_open_ends():
     t = ApproachTask()
-    assert t.n_states == 27 and t.n_actions == 5 and t.stop == 4
+    assert t.n_states == 18 and t.n_actions == 5 and t.stop == 0
     assert t.state(-1.0) == 0 and t.state(math.nan) == 0 and t.state(5.0) == t.n_states - 1
-    assert t.state(t.low_m + 1e-9) == 1 and t.state(0.0) == 4  # -0.12..: 0 is in the 4th bin
+    assert t.state(t.low_m + 1e-9) == 1 and t.state(0.0) == 4  # -0.14..: 0 is in the 4th bin
+    assert t.state(-0.019) == t.state(0.019) == 4  # the bin at the aim: half a bin either side
+    assert t.state(0.021) == 5 and t.state(-0.021) == 3
     c = t.centres_m()
     assert len(c) == t.n_states and np.all(np.diff(c) > 0)
     assert all(t.state(float(v)) == k for k, v in enumerate(c))
-    assert t.action_values == (180, 140, 100, 60, 0) and t.label(4) == "stop"
+    assert t.action_values == (0, 180, 140, 100, 60) and t.label(0) == "stop"
+    assert [t.step_m(a) for a in range(5)] == [0.0, 0.18, 0.14, 0.10, 0.06]
+    assert all(t.step_m(t.step_action(i)) == s for i, s in enumerate(t.steps_m))
 
 
 def test_the_reward_is_the_thesis_shape_at_the_true_gap():
@@ -42,8 +46,8 @@ def test_the_reward_is_the_thesis_shape_at_the_true_gap():
 def test_the_rule_stops_at_the_aim_and_never_steps_past_it():
     t = ApproachTask()
     assert rule_action(t, 0.0) == t.stop and rule_action(t, -0.2) == t.stop
-    assert rule_action(t, 0.5) == 0  # far: the longest step
-    assert t.steps_m[rule_action(t, 0.11)] == 0.10 and t.steps_m[rule_action(t, 0.05)] == 0.06
+    assert t.step_m(rule_action(t, 0.5)) == 0.18  # far: the longest step
+    assert t.step_m(rule_action(t, 0.11)) == 0.10 and t.step_m(rule_action(t, 0.05)) == 0.06
 
 
 @pytest.mark.parametrize("variant", sorted(AGENTS))
@@ -185,7 +189,7 @@ def test_gymnasium_approach_passes_check_env():
         check_env(env.unwrapped)
         obs, _ = env.reset(seed=3)
         assert 0.0 < obs[0] <= 0.8 and env.render().ndim == 3
-        obs, reward, term, trunc, info = env.step(4)  # stop at once: far from the aim
+        obs, reward, term, trunc, info = env.step(0)  # stop at once: short of the aim
         assert term and not trunc and info["ended"] in ("stopped", "fell")
         assert reward < 0.01  # stopped some 0.3 m short
     finally:
@@ -198,3 +202,28 @@ def test_gymnasium_approach_passes_check_env():
         assert box.observation_space.contains(obs)
     finally:
         box.close()
+
+
+def test_an_episode_carries_its_reward_back_along_its_whole_path():
+    """Backward replay: the moves are updated at the episode's end, last first, so the stop's
+    reward reaches the step before it in the same episode (hand-computed values)."""
+    import dataclasses
+    import time
+
+    from biped_cli.experiments.approach import _Learner
+    from biped_cli.learning.agent import make_agent
+    from biped_cli.learning.records import StepLog
+
+    t = ApproachTask()
+    cfg = dataclasses.replace(resolve(None).agent, alpha=0.5, gamma=0.9)
+    agent = make_agent(t.n_states, t.n_actions, cfg, np.random.default_rng(0))
+    agent.q[6][1] = 0.01  # at this state the greedy move is the long step
+    agent.begin_episode()
+    learner = _Learner(agent, StepLog(t.centres_m(), t.action_values), t, 1, True, True,
+                       time.perf_counter)  # the last episode: it exploits
+    assert learner(6, 0.2) == 1
+    assert learner(4, 0.01) == t.stop  # untried: ties go to the stop
+    assert agent.q[6][1] == 0.01  # nothing is updated before the episode has ended
+    learner.finish(0.8)
+    assert agent.q[4][t.stop] == pytest.approx(0.5 * 0.8)
+    assert agent.q[6][1] == pytest.approx(0.01 + 0.5 * (0.9 * 0.4 - 0.01))

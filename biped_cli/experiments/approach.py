@@ -3,18 +3,23 @@
 Learning (the thesis's loop, digest §4, on a task with n actions): the Q table persists
 across episodes; each episode resets epsilon (the thesis agent; ``agent.variant`` picks the
 others of ``AGENTS``), starts at the hand-over touchdown (``locomotion.approach``), and at
-every touchdown draws r, exploits when r > epsilon (ties to the first action: walk on with the
-longest step), else explores uniformly among the n actions. A touchdown's move is updated at
-the next touchdown with reward 0 (``Q(s,a) += alpha (0 + gamma max Q(s',:) - Q(s,a))``), the
-last move at the episode's end with the reward from the true outcome and nothing ahead. Every
-update is a counted step, decays epsilon and is one row of the Intermediate workbook (a stop's
-next state is its own state: the robot stands there). Each episode draws its own sensor noise.
+every touchdown draws r, exploits when r > epsilon (ties to the first action: the stop, so an
+untried state stops), else explores uniformly among the n actions. Each move is the thesis's
+update, ``Q(s,a) += alpha (r + gamma max Q(s',:) - Q(s,a))``: reward 0 and the next
+touchdown's state for a step, the true outcome's reward and nothing ahead for the last move.
+**Departure** (backward replay, Lin 1992): the moves are updated when the episode has ended,
+last move first, not one touchdown later. The reward comes only at the stop, so in move order
+an episode carries it back one move; last first, it carries it along the whole approach.
+Every move is a counted step, decays epsilon and is one row of the Intermediate workbook (a
+stop's next state is its own state: the robot stands there). Each episode draws its own
+sensor noise.
 
 Execution: one approach that follows the table's optimal actions (the walk's end).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -43,15 +48,25 @@ class ApproachRun:
 
 def reward_of(episode: Episode, task: ApproachTask, config: Config) -> float:
     """The thesis's reward at a clean stop (true gap); 0 for a fall, a pushed or touched ball,
-    a lost ball or a timeout."""
-    r = episode.result
-    if episode.ended != "stopped" or r.ball_touched or r.ball_moved_m > MOVED_M:
+    a lost ball, a timeout, or a stop outside the walk's band (a miss: its tiny positive
+    reward would outbid every untried move of the state)."""
+    return stop_reward(episode.ended, episode.result, task, config)
+
+
+def stop_reward(how: str, r, task: ApproachTask, config: Config) -> float:
+    """``reward_of`` from how the approach ended and the walk's result (also the
+    Gymnasium environment's reward)."""
+    if how != "stopped" or r.ball_touched or r.ball_moved_m > MOVED_M:
+        return 0.0
+    low, high = config.walk.stop_band_m
+    if not low <= r.stop_gap_m <= high:
         return 0.0
     return task.reward(r.stop_gap_m, config.free.stop_aim_m, config.reward_rate)
 
 
 class _Learner:
-    """The chooser of one episode: selects at each touchdown, updates the move before."""
+    """The chooser of one episode: selects at each touchdown; its moves are updated when the
+    episode has ended, last first (``finish``)."""
 
     def __init__(self, agent, log: StepLog, task: ApproachTask, episode: int, last: bool,
                  explore: bool, clock) -> None:
@@ -59,6 +74,7 @@ class _Learner:
         self.ep, self.last, self.explore, self.clock = episode, last, explore, clock
         self.prev: tuple | None = None
         self.successors: dict[int, int] = {}
+        self.moves: list[tuple] = []  # (state, action, reward, next state) to update
 
     def __call__(self, state: int, remaining_m: float) -> int:
         if self.prev is not None:
@@ -76,7 +92,7 @@ class _Learner:
         s, a, r, explored, t0 = self.prev
         agent = self.agent
         if self.explore:
-            agent.update(s, a, reward, next_state)
+            self.moves.append((s, a, reward, next_state))
         agent.decay()
         shown = s if next_state is None else next_state
         if next_state is not None and next_state != s:
@@ -90,6 +106,9 @@ class _Learner:
         """The episode's last move: the outcome's reward, nothing ahead."""
         if self.prev is not None:
             self._close(reward, None)
+        for move in reversed(self.moves):
+            self.agent.update(*move)
+        self.moves.clear()
 
 
 def run_phase(world: ApproachWorld, config: Config, task: ApproachTask, episodes: int,
@@ -100,7 +119,9 @@ def run_phase(world: ApproachWorld, config: Config, task: ApproachTask, episodes
     t0 = clock()
     learning = phase == "learning"
     rngs = Rngs.from_seed(config.run.seed, f"approach/{phase}")
-    agent = make_agent(task.n_states, task.n_actions, config.agent, rngs.agent)
+    how = config.agent if task.alpha is None else dataclasses.replace(config.agent,
+                                                                       alpha=task.alpha)
+    agent = make_agent(task.n_states, task.n_actions, how, rngs.agent)
     if table is not None:
         agent.load(table.q)
     log = StepLog(task.centres_m(), task.action_values)

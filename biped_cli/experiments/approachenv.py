@@ -11,7 +11,7 @@ next touchdown.
   the stop aim (m), the ball's bearing from the walking heading (rad), the torso's roll and
   pitch (rad, IMU), its rates (rad/s, gyro x, y, z) and the two soles' contacts (0/1, force
   sensors).
-* Action: ``Discrete(n)`` (the task's step lengths, longest first, then stop) or, in the
+* Action: ``Discrete(n)`` (stop, then the task's step lengths, longest first) or, in the
   continuous variant, ``Box([0], [max step])``: the next step's length in m, a length below
   ``STOP_BELOW_M`` stops.
 * Reward: ``exp(-rate |gap - aim| / bin)`` at a clean stop from the true gap, else 0.
@@ -33,11 +33,11 @@ from gymnasium import spaces
 
 from biped_cli.config import resolve
 from biped_cli.errors import ConfigError
+from biped_cli.experiments.approach import stop_reward
 from biped_cli.experiments.detection import load_reference
 from biped_cli.learning.approach import ApproachTask
 from biped_cli.locomotion.approach import ApproachPolicy, ApproachWorld, ended
 from biped_cli.locomotion.freesense import tilt
-from biped_cli.locomotion.protocol import MOVED_M
 
 STOP_BELOW_M = 0.03  # the continuous variant: a step shorter than this is the stop
 CONTACT_N = 20.0  # a sole carrying more than this (N) is in contact
@@ -126,8 +126,8 @@ class ApproachEnv(gym.Env):
         if self.continuous:
             length = float(np.clip(np.asarray(action, float).reshape(-1)[0], 0.0,
                                    max(self.task.steps_m)))
-            a = self.task.stop if length < STOP_BELOW_M else int(np.argmin(
-                [abs(s - length) for s in self.task.steps_m]))
+            a = self.task.stop if length < STOP_BELOW_M else self.task.step_action(int(
+                np.argmin([abs(s - length) for s in self.task.steps_m])))
             pol.decide(m, a, remaining, None if a == self.task.stop else length)
         else:
             pol.decide(m, int(action), remaining)
@@ -137,9 +137,7 @@ class ApproachEnv(gym.Env):
             return self._observe(), 0.0, False, False, {"remaining_m": pol.remaining_m(m)}
         how = ended(m)
         result = self.world.score(m)
-        clean = how == "stopped" and not result.ball_touched and result.ball_moved_m <= MOVED_M
-        reward = self.task.reward(result.stop_gap_m, self.cfg.free.stop_aim_m,
-                                  self.cfg.reward_rate) if clean else 0.0
+        reward = stop_reward(how, result, self.task, self.cfg)
         info = {"ended": how, "gap_m": result.stop_gap_m, "outcome": result.outcome.value}
         return self._observe(), float(reward), how != "timeout", how == "timeout", info
 

@@ -4,12 +4,14 @@ thesis's joint tasks): pure numbers, no physics.
 * **States**: the robot's own estimate of the remaining distance from where a stop would leave
   its feet to the stop aim, in bins of ``bin_m``; bin 0 collects everything below ``low_m``
   (walked past the aim), the last bin everything above ``high_m``.
-* **Actions**: the next step's length, longest first (so an untried state walks on: ties go
-  to the first action, as MATLAB's ``max``), and then "stop" (close the feet beside the foot
-  that just landed).
+* **Actions**: "stop" (close the feet beside the foot that just landed), then the next
+  step's length, longest first. The stop comes first so that an untried state (ties go to the
+  first action, as MATLAB's ``max``) stops rather than walks on into the ball: an episode's
+  untried tail then ends in a stop whose reward says something, where walking on only
+  pushed the ball (a departure from the first version, which walked on).
 * **Reward**: the thesis's shape, ``exp(-rate * |gap - aim| / bin_m)``, once, at the stop,
-  from the true gap (simulator truth); an approach that falls, pushes the ball or runs out of
-  decisions ends with no reward.
+  from the true gap (simulator truth); an approach that falls, pushes the ball, runs out of
+  decisions or stops outside the walk's band (a miss) ends with no reward.
 
 The action values (``action_values``) are the step lengths in whole millimetres, 0 for the
 stop, so the thesis's workbooks show them in their "Current Action" column.
@@ -34,11 +36,19 @@ class ApproachTask:
     """The approach task's states, actions and reward."""
 
     bin_m: float = 0.04  # state resolution (m): a third of the mid step
-    low_m: float = -0.12  # below this (past the aim) is bin 0
-    high_m: float = 0.88  # above this is the last bin
-    start_m: float = 0.80  # the approach starts at the first touchdown this close to the aim
+    # the bins' edges sit half a bin either side of the aim, so one bin is "at the aim"
+    low_m: float = -0.14  # below this (past the aim) is bin 0
+    high_m: float = 0.50  # above this is the last bin
+    # the approach starts at the first touchdown this close to the aim: two or three steps
+    # out, so every episode spends its few decisions where they matter (was 0.8 m: most
+    # episodes ended far out, and the states at the aim were seldom tried)
+    start_m: float = 0.40
     steps_m: tuple[float, ...] = (0.18, 0.14, 0.10, 0.06)
-    max_decisions: int = 18  # an approach with more touchdowns than this has timed out
+    max_decisions: int = 10  # an approach with more touchdowns than this has timed out
+    # the approach's learning rate (None: agent.alpha, 0.99): 0.5, the thesis text's other
+    # value (digest §4), so that one noisy episode (a fall at a stop, a stop a bin off) does
+    # not overwrite what the others taught: at 0.99 a Q value is its last sample
+    alpha: float | None = 0.5
     episodes: int = 60  # learning episodes (the thesis's strides) unless asked otherwise
 
     @property
@@ -53,17 +63,25 @@ class ApproachTask:
 
     @property
     def stop(self) -> int:
-        """The stop's action index (the last)."""
-        return len(self.steps_m)
+        """The stop's action index (the first)."""
+        return 0
+
+    def step_m(self, action: int) -> float:
+        """The step length (m) of a step action; 0 for the stop."""
+        return 0.0 if action == self.stop else self.steps_m[action - 1]
+
+    def step_action(self, i: int) -> int:
+        """The action index of ``steps_m[i]``."""
+        return i + 1
 
     @property
     def action_values(self) -> tuple[int, ...]:
-        """Each action as the workbooks show it: step length in mm, 0 for the stop."""
-        return tuple(int(round(1000 * s)) for s in self.steps_m) + (0,)
+        """Each action as the workbooks show it: 0 for the stop, step lengths in mm."""
+        return (0,) + tuple(int(round(1000 * s)) for s in self.steps_m)
 
     def label(self, action: int) -> str:
         """A person's name for an action."""
-        return "stop" if action == self.stop else f"step {self.steps_m[action]:.2f} m"
+        return "stop" if action == self.stop else f"step {self.step_m(action):.2f} m"
 
     def state(self, remaining_m: float) -> int:
         """The bin of an estimated remaining distance (m)."""
@@ -92,6 +110,8 @@ class ApproachTask:
             bad.append("approach bins need low < 0 < start <= high")
         if not self.steps_m or any(not 0.0 < s <= 0.35 for s in self.steps_m):
             bad.append("approach step lengths must be in (0, 0.35] m")
+        if self.alpha is not None and not 0.0 < self.alpha <= 1.0:
+            bad.append(f"approach alpha must be in (0, 1], got {self.alpha}")
         if self.episodes < 1 or self.max_decisions < 1:
             bad.append("approach episodes and decisions must be >= 1")
         return bad
@@ -111,5 +131,6 @@ def rule_action(task: ApproachTask, remaining_m: float) -> int:
         return task.stop
     fits = [i for i, s in enumerate(task.steps_m) if s <= remaining_m + task.bin_m / 2]
     if fits:
-        return fits[0]
-    return min(range(len(task.steps_m)), key=lambda i: abs(task.steps_m[i] - remaining_m))
+        return task.step_action(fits[0])
+    return task.step_action(min(range(len(task.steps_m)),
+                                key=lambda i: abs(task.steps_m[i] - remaining_m)))

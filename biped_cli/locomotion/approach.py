@@ -117,7 +117,7 @@ def apply_action(m: fm.FreeMission, task: ApproachTask, action: int,
     if action == task.stop:
         ctl.set_target(fs.frame_of(stance, m.fc.stance_width_m))
     else:
-        step = task.steps_m[action] if length_m is None else float(length_m)
+        step = task.step_m(action) if length_m is None else float(length_m)
         ctl.lim = dataclasses.replace(ctl.lim, max_step_m=step)
         frame = np.array(fs.frame_of(stance, m.fc.stance_width_m)[:2])
         d = m.ball_est - frame
