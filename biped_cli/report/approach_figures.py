@@ -66,9 +66,11 @@ def gap_figure(learned: list[dict], rule: list[dict], out: Path, tol: float, on_
     ax = fig.add_subplot()
     aim = learned[0]["stop_aim_m"]
     ax.axhspan(aim - tol, aim + tol, color="green", alpha=0.15, label=f"aim ± {tol} m")
-    for walks, name, marker, colour in ((rule, "hand rule", "x", "0.3"),
-                                        (learned, "learned", "o", "C0")):
-        d = [math.hypot(*w["ball_xy_m"]) for w in walks]
+    far = max(math.hypot(*w["ball_xy_m"]) for w in learned + rule)
+    for walks, name, marker, colour, side in ((rule, "hand rule", "x", "0.3", -1),
+                                              (learned, "learned", "o", "C0", 1)):
+        # the two approaches of one ball a little apart, so neither hides the other
+        d = [math.hypot(*w["ball_xy_m"]) + side * 0.006 * far for w in walks]
         g = [w["stop_gap_m"] for w in walks]
         ax.scatter(d, g, marker=marker, color=colour, label=f"{name} ({len(walks)} walks)",
                    alpha=0.8, zorder=3)
@@ -81,8 +83,8 @@ def gap_figure(learned: list[dict], rule: list[dict], out: Path, tol: float, on_
     ax.legend(fontsize=7)
     save_figure(fig, out / GAP_FIG)
     return Figure(GAP_FIG, "Stop gaps of the learned approach and of the hand rule on the same "
-                  "held-out balls and seeds (simulator truth); circled: a walk that missed the "
-                  "bar.")
+                  "held-out balls and seeds (simulator truth; the rule drawn a little left of "
+                  "its ball, the learned a little right); circled: a walk that missed the bar.")
 
 
 def decision_figure(learned: list[dict], rule: list[dict], task: ApproachTask, out: Path,
