@@ -110,7 +110,7 @@ CASES = [
     _case(2, "No such option: --colour", "gait", "--colour", "red"),
     _case(2, "unexpected extra argument(s) (unexpected)", "config", "unexpected"),
     _case(2, "--engine must be one of loky, ray, got 'spark'", "reproduce", "--engine", "spark"),
-    _case(2, "unknown study 'chapter10'; choose one of all, thesis, forgetting, walk",
+    _case(2, "unknown study 'chapter10'; choose one of all, thesis, forgetting, walk, approach",
           "reproduce", "--study", "chapter10", "--backend", "grid"),
     _case(2, "--workbooks must be one of all, first, none, got 'some'",
           "reproduce", "--workbooks", "some", "--backend", "grid"),
