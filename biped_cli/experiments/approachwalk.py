@@ -162,8 +162,9 @@ def run_approach_walk(config: Config, req, xy, say, progress=None,
 
 def approach_of(config: Config, approach: str | None) -> str:
     """The approach a walk takes: the hand rule unless ``--approach learned`` is asked (the
-    learned approach reached fewer balls than the rule, README The approach, learned); the
-    thesis robot's own stop otherwise; a wrong ask is one line."""
+    learned approach matches it on the benchmark but costs minutes of learning per new
+    scenario, README The approach, learned); the thesis robot's own stop otherwise; a wrong
+    ask is one line."""
     if approach is None:
         return "rule"
     if approach not in APPROACHES:
