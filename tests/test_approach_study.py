@@ -93,7 +93,8 @@ def test_a_small_approach_study_runs_resumes_and_is_reported(cli, tmp_path):
     assert code == 0, err
     report = tmp_path / "report"
     md = (report / "report.md").read_text()
-    assert "The approach, learned" in md and "the biped learns to reach the ball" in md
+    assert "The approach, learned" in md
+    assert "reaching the object using the Reinforcement learning algorithm" in md
     assert "| hand rule | 1 |" in md and "| learned | 1 |" in md
     for fig in ("fig_ch8_approach_learning.png", "fig_ch8_approach_gaps.png",
                 "fig_ch8_approach_steps.png"):

@@ -2,8 +2,8 @@
 of ``biped reproduce --study approach`` (or any ``biped walk --robot biped12 --approach
 learned`` beside a ``--approach rule`` walk of the same ball and seed).
 
-The thesis claims (8.1, 10.1) that the biped *learns* to reach the ball. Here the claim is put
-where physics can say no: the free walker's last steps, chosen by the thesis's Q-learning at
+The thesis claims (4.3.1, 8.1, 10.1) that the biped *learns* to reach the ball. Here the claim
+is put where physics can say no: the free walker's last steps, chosen by the thesis's Q-learning at
 every touchdown, against the hand rule on the same held-out balls and seeds. The section gives
 the learning curves (the learning phase's episodes, the execution phase's walk, seed bands),
 the two approaches side by side, what the tables chose near the ball beside what the hand
@@ -170,8 +170,9 @@ def _verdict(learned: list[dict], rule: list[dict], task: ApproachTask, cv: dict
     measured = (f"{sum(w['outcome'] == 'reached' for w in learned)} of {n} learned walks "
                 f"reached the ball, {sum(w.get('falls', 0) for w in learned)} fell")
     return Table(("thesis claim", "measured", "verdict"),
-                 (("“the biped learns to reach the ball” (8.1, 10.1): the approach's last "
-                   "steps and the stop, learned per scenario on the physics robot",
+                 (("“reaching the object using the Reinforcement learning algorithm” "
+                   "(4.3.1): the approach's last steps and the stop, learned per scenario on "
+                   "the physics robot",
                    measured, "; ".join(why)),),
                  "The bar (issue 17): every walk reached, 0 falls, ball untouched, gap "
                  f"within ±{TOLERANCE_M} m of the aim on ≥ 95 % of the walks.")

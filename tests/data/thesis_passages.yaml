@@ -3,6 +3,10 @@
 # tests/test_thesis_quotes.py checks every quotation of ours against these, and these against
 # the thesis text itself wherever it is reachable (CI: ../shared beside the clone). A new
 # quotation of the thesis needs its sentence here.
+"4.3.1":
+  - "reaching the object using the Reinforcement learning algorithm (forgetting mechanism
+    incorporation in traditional Q-learning) which follows the optimal policy to reach the
+    object (in this case soccer ball)."
 "8.1":
   - "Step 8: 1. Involves the movement of the bipedal near to the soccer ball"
   - "2. Kick it in any direction (if possible)"
