@@ -227,3 +227,17 @@ def test_an_episode_carries_its_reward_back_along_its_whole_path():
     learner.finish(0.8)
     assert agent.q[4][t.stop] == pytest.approx(0.5 * 0.8)
     assert agent.q[6][1] == pytest.approx(0.01 + 0.5 * (0.9 * 0.4 - 0.01))
+
+
+def test_the_free_walk_learns_its_approach_by_default_and_a_push_walks_the_rule():
+    from biped_cli.errors import ConfigError
+    from biped_cli.experiments.approachwalk import approach_of
+
+    free = resolve(None, {"walk": {"robot": "biped12"}})
+    thesis = resolve(None, {"walk": {"robot": "thesis10"}})
+    assert approach_of(free, None) == "learned"
+    assert approach_of(free, None, 5.0) == "rule"
+    assert approach_of(free, "rule") == "rule"
+    assert approach_of(thesis, None) == "rule"
+    with pytest.raises(ConfigError, match="add --robot biped12"):
+        approach_of(thesis, "learned")

@@ -14,7 +14,8 @@ from biped_cli.locomotion.freemission import free_walk
 
 
 def _walk(cli, results, *extra):
-    return cli("walk", "--robot", "biped12", "--results", results, "-q", *extra)
+    return cli("walk", "--robot", "biped12", "--approach", "rule", "--results", results, "-q",
+               *extra)
 
 
 @pytest.fixture(scope="module")

@@ -61,7 +61,7 @@ def walk(
     approach: Annotated[str | None, opt(
         "biped12: learned (the scenario's approach table from the store, learned first when "
         "absent: Q-learning of each step's length and the stop on the physics robot) or rule "
-        "(the hand rule) [default: rule, which reached more balls].", "HOW")] = None,
+        "(the hand rule) [default: learned; rule when pushed].", "HOW")] = None,
     approach_episodes: Annotated[int | None, opt(
         "biped12: learning episodes of a new approach table [default: 60].", "N", min=1,
         max=2000)] = None,
@@ -84,7 +84,7 @@ def walk(
     cfg = resolve(config, {"run": {"seed": seed},
                            "walk": {"robot": robot, "guide": guide, "trajectory": trajectory,
                                     "kick": kick}})
-    how = approach_of(cfg, approach)
+    how = approach_of(cfg, approach, push)
     req = WalkRequest(tuple(ball), results, store or results / "lookup.sqlite", _command_line(),
                       push, how, approach_episodes)
     with progress_bar(approach_episodes or 60, "approach learning", quiet,

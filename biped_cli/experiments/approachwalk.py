@@ -160,13 +160,13 @@ def run_approach_walk(config: Config, req, xy, say, progress=None,
     return folder, json.loads((folder / "run.json").read_text(encoding="utf-8"))
 
 
-def approach_of(config: Config, approach: str | None) -> str:
-    """The approach a walk takes: the hand rule unless ``--approach learned`` is asked (the
-    learned approach matches it on the benchmark but costs minutes of learning per new
-    scenario, README The approach, learned); the thesis robot's own stop otherwise; a wrong
-    ask is one line."""
+def approach_of(config: Config, approach: str | None, push_ns: float | None = None) -> str:
+    """The approach a walk takes: on biped12 the learned one unless ``--approach rule`` is
+    asked (it reached every held-out ball, the hand rule all but one, README The approach,
+    learned) or the walk is pushed (a push is walked by the hand rule); the thesis robot's own
+    stop otherwise; a wrong ask is one line."""
     if approach is None:
-        return "rule"
+        return "learned" if config.walk.robot == "biped12" and not push_ns else "rule"
     if approach not in APPROACHES:
         raise ConfigError(f"--approach must be one of {', '.join(APPROACHES)}, got {approach!r}")
     if config.walk.robot != "biped12":
