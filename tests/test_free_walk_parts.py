@@ -247,3 +247,15 @@ def test_the_attitude_filter_smooths_the_imus_noise_and_keeps_its_level():
         assert rolls.mean() == pytest.approx(level, abs=math.radians(0.05))
     assert spread[0.0] == pytest.approx(sigma, rel=0.1)
     assert spread[0.1] < spread[0.0] / 4
+
+
+def test_a_plan_closes_where_the_touchdown_plan_will_find_the_feet_closed():
+    # in a turn, the right foot 3 cm behind and 10 deg off: beside the left foot when asked
+    # from the right foot (as the planner and the touchdown's plan ask), not the other way
+    left = fs.Footstep("left", 0.0, 0.0, math.radians(-12))
+    right = fs.Footstep("right", -0.03, -0.245, math.radians(-10))
+    assert fs.closes(right, left, LIM.width_m) and not fs.closes(left, right, LIM.width_m)
+    at_touchdown = fs.plan(right, fs.frame_of(right, LIM.width_m), LIM, 8, other=left)
+    supports, end = fs.ends([left, right], LIM.width_m, 0.02)
+    assert at_touchdown == [] and supports == [left]  # both: nothing swings after the right
+    assert end == pytest.approx(fs.stand_point(left, right, 0.02))

@@ -146,7 +146,10 @@ def ends(supports: list[Footstep], width_m: float, ahead_m: float
     and the pattern would swing the CoM toward the closing foot and back)."""
     if len(supports) >= 2:
         end = stand_point(supports[-2], supports[-1], ahead_m)
-        if closes(supports[-2], supports[-1], width_m):
+        # asked as the planner and the touchdown's plan ask it (the last landing beside the
+        # foot before it): asked the other way round, a foot 3 cm ahead in a turn closed for
+        # one and not the other, and the CoM swung toward the closing foot and back (a fall)
+        if closes(supports[-1], supports[-2], width_m):
             return supports[:-1], end
         return supports, end
     return supports, None
