@@ -215,7 +215,10 @@ def test_real_ctrl_c_during_a_physics_run_leaves_nothing(tmp_path):
         # child: give it the terminal's default, as a user's shell does
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
-    time.sleep(4.0)  # imports done, the physics loop running
+    # imports done (4 s was too short at load 15), the physics loop running: the run takes
+    # 28-34 s on a quiet machine and writes nothing into res until its end
+    time.sleep(10.0)
+    assert proc.poll() is None, "the run ended before the interrupt; the test needs a longer run"
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130
