@@ -156,6 +156,13 @@ def test_same_seed_same_table_and_same_walk(learned, tmp_path):
     steps = [pd.read_csv(d / "steps.csv").drop(columns=list(TIMING_COLUMNS), errors="ignore")
              for d in (folder / "approach-learning", learn_dir)]
     assert len(steps[0]) >= 2 and steps[0].equals(steps[1])  # the same draws, moves, rewards
+    # the same walk again reuses the table and replaces the folder, keeping the learning
+    main(["walk", "--robot", "biped12", "--ball", *BALL, "--approach", "learned",
+          "--approach-episodes", EPISODES, "--results", str(tmp_path), "-q"])
+    again = json.loads((folder / "run.json").read_text())
+    assert again["approach"] == "reused" and again["approach_learning_kept"] is True
+    kept = pd.read_csv(folder / "approach-learning" / "steps.csv")
+    assert kept.drop(columns=list(TIMING_COLUMNS), errors="ignore").equals(steps[0])
 
 
 @pytest.mark.parametrize("args, message", [

@@ -11,13 +11,15 @@
 The run folder appears whole: the walk's own files, and the phase's records, Intermediate,
 Final and Graph workbooks and plots in ``approach-learning/`` (when it learned) and
 ``approach-execution/`` (the walk's approach, one episode). The table is stored once the
-folder has landed.
+folder has landed. A walk that reuses the table learned by the walk whose folder it replaces
+(the same settings name the same folder) keeps that walk's ``approach-learning/``.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import shutil
 import time
 from pathlib import Path
 
@@ -145,11 +147,16 @@ def run_approach_walk(config: Config, req, xy, say, progress=None,
     timings["walk_s"], timings["simulated_s"] = result.wall_s - lookup_s, result.sim_s
     timings["approach_s"] = lookup_s
     info.update(result_info(result), **story)
+    kept = learned is None and walked is not None and _learned_here(store, key, task, seed, folder)
+    if kept:  # the walk that learned the table wrote this folder: its learning stays
+        info["approach_learning_kept"] = True
     with atomic_dir(folder) as tmp:
         t0 = time.perf_counter()
         write_free_files(tmp, config, result, xy)
         if learned is not None:
             _write_phase(tmp / "approach-learning", learned, "learning", task.episodes, task)
+        elif kept:
+            shutil.copytree(folder / "approach-learning", tmp / "approach-learning")
         if walked is not None:
             _write_phase(tmp / "approach-execution", walked, "execution", 1, task)
         timings["outputs_s"] = time.perf_counter() - t0
@@ -158,6 +165,15 @@ def run_approach_walk(config: Config, req, xy, say, progress=None,
     if learned is not None:
         store.save(key, task.episodes, learned.table, seed, str(folder))
     return folder, json.loads((folder / "run.json").read_text(encoding="utf-8"))
+
+
+def _learned_here(store: LookupStore, key: Key, task: ApproachTask, seed: int,
+                  folder: Path) -> bool:
+    """Whether the reused table was learned by the walk whose folder this walk replaces (same
+    settings, same name) and that folder still has its ``approach-learning/``."""
+    found = store.find(key, task.episodes, seed)
+    return (found is not None and found[0]["seed"] == seed and found[0]["run_dir"] == str(folder)
+            and (folder / "approach-learning").is_dir())
 
 
 def approach_of(config: Config, approach: str | None, push_ns: float | None = None) -> str:
