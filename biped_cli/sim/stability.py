@@ -55,15 +55,28 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
     return np.array(lower[:-1] + upper[:-1])
 
 
+def sole_corners(soles: Sequence[tuple[np.ndarray, np.ndarray]], toe_m: float, heel_m: float,
+                 half_width_m: float, below_m: float = 0.0) -> np.ndarray:
+    """The corners (x, y) of the soles' rectangles, ``toe_m`` ahead of and ``heel_m`` behind
+    each ankle, ``half_width_m`` to each side and ``below_m`` under it, for each sole given as
+    (ankle position, 3x3 rotation): an (4 n, 2) array whose convex hull is the support polygon
+    (``sole_polygon``). Its x-extent is the hull's, so ``sagittal_margin`` needs no hull."""
+    if not soles:
+        return np.zeros((0, 2))
+    offsets = np.array([[[dx], [dy], [-below_m]] for dx in (toe_m, -heel_m)
+                        for dy in (-half_width_m, half_width_m)])
+    # one stacked product per sole: the same floats as a product per corner (BLAS gemv each)
+    return np.concatenate([
+        (np.asarray(ankle, float) + np.matmul(np.asarray(rot, float), offsets)[:, :, 0])[:, :2]
+        for ankle, rot in soles])
+
+
 def sole_polygon(soles: Sequence[tuple[np.ndarray, np.ndarray]], toe_m: float, heel_m: float,
                  half_width_m: float, below_m: float = 0.0) -> np.ndarray:
-    """The support polygon of the soles in contact: the convex hull (x, y) of each sole's
-    rectangle, ``toe_m`` ahead of and ``heel_m`` behind its ankle, ``half_width_m`` to each
-    side and ``below_m`` under it, for each sole given as (ankle position, 3x3 rotation)."""
-    corners = [np.asarray(ankle, float) + np.asarray(rot, float) @ np.array([dx, dy, -below_m])
-               for ankle, rot in soles for dx in (toe_m, -heel_m)
-               for dy in (-half_width_m, half_width_m)]
-    return convex_hull(np.array(corners)[:, :2]) if corners else np.zeros((0, 2))
+    """The support polygon of the soles in contact: the convex hull (x, y) of their corners
+    (``sole_corners``)."""
+    corners = sole_corners(soles, toe_m, heel_m, half_width_m, below_m)
+    return convex_hull(corners) if len(corners) else corners
 
 
 def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
@@ -99,7 +112,8 @@ def sagittal_margin(point: Sequence[float], polygon: np.ndarray) -> float:
     """Fore-aft distance (m) of a point inside the polygon's x-extent: + inside, - outside.
 
     The criterion for a robot whose frontal plane is held by a guide: only the sagittal
-    position of the ZMP decides whether it tips.
+    position of the ZMP decides whether it tips. ``polygon`` may be any points whose convex
+    hull the polygon is (the same x-extent: ``sole_corners``).
     """
     poly = np.asarray(polygon, dtype=float).reshape(-1, 2)
     if len(poly) == 0:

@@ -47,7 +47,9 @@ class LegGeometry:
 class FootLoads:
     """One ground-contact query: normal force (N) and force-weighted x moment per foot, the
     x of each foot's contact points, the first other link touching the ground, and the
-    support polygon of the soles in contact (their rectangles, ``stability.sole_polygon``)."""
+    support polygon of the soles in contact: the corners of their rectangles
+    (``stability.sole_corners``), whose convex hull it is; the margin needs only their
+    x-extent, so the hull is not built on every physics step."""
 
     force: dict[str, float]
     moment: dict[str, float]
@@ -189,9 +191,10 @@ class WalkWorld(Simulator):
                          else np.zeros((0, 2)))
 
     def _support(self, sides: list[str]) -> np.ndarray:
-        """The support polygon (world x, y) of these feet's soles, where they were when the
-        contacts were found: PyBullet finds them before a step's integration, so each sole
-        is moved back along its velocity by one time step (a landing foot moves ~5 mm)."""
+        """The corners (world x, y) of these feet's soles, the support polygon's points, where
+        they were when the contacts were found: PyBullet finds them before a step's
+        integration, so each sole is moved back along its velocity by one time step (a
+        landing foot moves ~5 mm)."""
         p, g, dt, soles = self._p, self.geometry, self.physics.time_step_s, []
         for side in sides:
             st = p.getLinkState(self._robot, self._foot[side], computeLinkVelocity=1,
@@ -201,7 +204,7 @@ class WalkWorld(Simulator):
             undo = np.array([[0.0, -back[2], back[1]], [back[2], 0.0, -back[0]],
                              [-back[1], back[0], 0.0]])
             soles.append((np.array(st[4]) - dt * np.array(st[6]), rot + undo @ rot))
-        return stability.sole_polygon(soles, g.ankle_to_toe_m, g.ankle_to_heel_m,
+        return stability.sole_corners(soles, g.ankle_to_toe_m, g.ankle_to_heel_m,
                                       g.half_width_m, g.foot_height_m)
 
     def ankle_x(self, side: str) -> float:
