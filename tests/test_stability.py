@@ -100,3 +100,41 @@ def test_the_guided_walks_margin_is_against_the_soles_not_the_contacts():
     assert loads.zmp_margin() == pytest.approx(0.05)
     assert FootLoads({"left": 0.0, "right": 0.0}, {"left": 0.0, "right": 0.0},
                      {"left": [], "right": []}, None).zmp_margin() == float("-inf")
+
+
+def test_a_walks_margins_at_once_are_each_steps_margin_against_the_soles_hull():
+    """``soles.sagittal_margins`` over many steps gives, float for float, what each step's
+    support polygon (the convex hull of its sole rectangles, taken back one time step)
+    gives; -inf without a ZMP or a loaded sole."""
+    from biped_cli.sim import soles
+
+    rng = np.random.default_rng(3)
+    box = soles.SoleBox(0.15, 0.09, 0.045, 0.1, 1 / 240)
+
+    def state():
+        quat = rng.normal(size=4)
+        quat /= np.linalg.norm(quat)
+        x, y, z, w = quat
+        rot = [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+               2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+               2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]
+        return (tuple(rng.normal(size=3)), rot, tuple(rng.normal(size=3) * 0.1),
+                tuple(rng.normal(size=3)))
+
+    steps = [tuple(state() for _ in range(n)) for n in rng.integers(0, 3, 300)]
+    zmps = [None if k % 7 == 0 else float(rng.normal()) for k in range(len(steps))]
+    got = soles.sagittal_margins(zmps, steps, box)
+    for zmp, sts, margin in zip(zmps, steps, got):
+        if zmp is None or not sts:
+            assert margin == float("-inf")
+            continue
+        polygon = []
+        for pos, rot, vel, ang in sts:  # the sole taken back one step, by hand
+            back = -box.dt_s * np.array(ang)
+            undo = np.array([[0.0, -back[2], back[1]], [back[2], 0.0, -back[0]],
+                             [-back[1], back[0], 0.0]])
+            r = np.reshape(rot, (3, 3))
+            polygon.append((np.array(pos) - box.dt_s * np.array(vel), r + undo @ r))
+        hull = stability.sole_polygon(polygon, box.toe_m, box.heel_m, box.half_width_m,
+                                      box.below_m)
+        assert margin == stability.sagittal_margin((zmp, 0.0), hull)

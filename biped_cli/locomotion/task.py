@@ -26,10 +26,12 @@ from biped_cli.locomotion.falls import fall_reason
 from biped_cli.locomotion.protocol import MOVED_M, Outcome, Targets
 from biped_cli.locomotion.records import STAGES, TICK_FIELDS, StrideRecord, WalkResult
 from biped_cli.locomotion.sensing import OTHER, Readings, read
+from biped_cli.sim import soles
 from biped_cli.sim.model import JOINT_NAMES
 from biped_cli.sim.walkworld import WalkWorld
 
 DEGREES = [i for i, name in enumerate(TICK_FIELDS) if name.endswith("_deg")]
+MARGIN = TICK_FIELDS.index("zmp_margin_m")
 
 
 class ThesisWalk:
@@ -45,6 +47,7 @@ class ThesisWalk:
         self.ctl.aim(target_toe_x)
         self.strides = [StrideRecord(0, "left", cfg.stand_s)]
         self.rows: list[list[float]] = []
+        self._soles: list[tuple] = []  # per tick: ZMP x, the loaded soles, stride or -1
         self.fall: str | None = None
         self.touched = False  # the ball touched during the walk (before any kick)
         self._cmd = dict.fromkeys(JOINT_NAMES, 0.0)
@@ -147,15 +150,17 @@ class ThesisWalk:
 
     def _record(self, t: float, r: Readings, pos) -> None:
         ctl, loads, rec = self.ctl, r.loads, self.strides[-1]
-        zmp, margin = loads.zmp_x(), loads.zmp_margin()
+        zmp = loads.zmp_x()
         pitch_deg = math.degrees(r.pitch)
-        if ctl.stage == "walk" and zmp is not None:
-            rec.min_zmp_margin_m = min(rec.min_zmp_margin_m, margin)
+        counted = ctl.stage == "walk" and zmp is not None
+        if counted:
             rec.max_pitch_deg = max(rec.max_pitch_deg, abs(pitch_deg))
+        # the ZMP margin of every tick is found when the ticks are read (``_margins``)
+        self._soles.append((zmp, loads.soles, len(self.strides) - 1 if counted else -1))
         cmd, q = self._cmd, r.q
         self.rows.append(  # angles in rad here, in degrees when the ticks are read (``ticks``)
             [t, ctl.phase, STAGES[ctl.stage], pos[0], pos[2], r.pitch,
-             float("nan") if zmp is None else zmp, margin, loads.force["left"],
+             float("nan") if zmp is None else zmp, float("nan"), loads.force["left"],
              loads.force["right"], float(ctl.contact["left"].loaded),
              float(ctl.contact["right"].loaded), *self._ball_xy()]
             + [cmd[n] for n in JOINT_NAMES] + [q[n] for n in JOINT_NAMES])
@@ -190,8 +195,22 @@ class ThesisWalk:
             foot_m=(w.geometry.ankle_to_toe_m, w.geometry.ankle_to_heel_m), looks=looks,
             film=film)
 
+    def _margins(self) -> np.ndarray:
+        """Every tick's ZMP margin (m) from its soles, all at once (``sim.soles``); each
+        stride's least margin over its walking ticks with a ZMP is set from them."""
+        zmps, states, strides = zip(*self._soles) if self._soles else ((), (), ())
+        margins = soles.sagittal_margins(zmps, states, self.world.sole_box)
+        least: dict[int, float] = {}
+        for k, m in zip(strides, margins.tolist()):
+            if k >= 0:
+                least[k] = min(least.get(k, float("inf")), m)
+        for k, m in least.items():
+            self.strides[k].min_zmp_margin_m = m
+        return margins
+
     def ticks(self) -> dict[str, np.ndarray]:
         """The recorded ticks as columns (``records.TICK_FIELDS``)."""
         rows = np.array(self.rows, dtype=float).reshape(-1, len(TICK_FIELDS))
+        rows[:, MARGIN] = self._margins()
         rows[:, DEGREES] = np.degrees(rows[:, DEGREES])
         return {name: rows[:, i] for i, name in enumerate(TICK_FIELDS)}

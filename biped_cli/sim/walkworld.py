@@ -11,12 +11,12 @@ A walk is one continuous motion: nothing here saves or restores a state. ``pose`
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from biped_cli.config.physics import PhysicsConfig
-from biped_cli.sim import stability
+from biped_cli.sim import soles, stability
 from biped_cli.sim.model import SIDES
 from biped_cli.sim.simulator import Simulator
 
@@ -47,15 +47,17 @@ class LegGeometry:
 class FootLoads:
     """One ground-contact query: normal force (N) and force-weighted x moment per foot, the
     x of each foot's contact points, the first other link touching the ground, and the
-    support polygon of the soles in contact: the corners of their rectangles
-    (``stability.sole_corners``), whose convex hull it is; the margin needs only their
-    x-extent, so the hull is not built on every physics step."""
+    support polygon of the soles in contact: given (``support``, any points whose convex
+    hull it is), or from the loaded soles' states as read (``soles``, with their ``box``;
+    ``sim.soles``), so a walk can find every step's margin at once (``soles.sagittal_margins``)."""
 
     force: dict[str, float]
     moment: dict[str, float]
     xs: dict[str, list[float]]
     other_link: str | None
-    support: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    support: np.ndarray | None = None
+    soles: tuple = ()  # soles.SoleState of each loaded foot
+    box: soles.SoleBox | None = None
 
     def zmp_x(self) -> float | None:
         """Centre of pressure x (m) of the foot contacts; None with no foot loaded.
@@ -66,13 +68,19 @@ class FootLoads:
         total = self.force["left"] + self.force["right"]
         return (self.moment["left"] + self.moment["right"]) / total if total > 0 else None
 
+    def support_points(self) -> np.ndarray:
+        """The support polygon's points (x, y): the given ones, or the soles' corners."""
+        if self.support is not None:
+            return self.support
+        return soles.corners(self.soles, self.box) if self.soles else np.zeros((0, 2))
+
     def zmp_margin(self) -> float:
         """Fore-aft distance (m) of the ZMP inside the support polygon of the soles in
         contact (+ inside): sagittal, because the guide holds the frontal plane."""
-        zmp = self.zmp_x()
-        if zmp is None or len(self.support) == 0:
+        zmp, points = self.zmp_x(), self.support_points()
+        if zmp is None or len(points) == 0:
             return float("-inf")
-        return stability.sagittal_margin((zmp, 0.0), self.support)
+        return stability.sagittal_margin((zmp, 0.0), points)
 
     def sole_centre_x(self, side: str) -> float | None:
         """Mid x (m) of one foot's contact points, or None without any."""
@@ -94,7 +102,9 @@ class WalkWorld(Simulator):
         shape = p.getCollisionShapeData(self._robot, self._foot["left"])[0]
         centre_x = self._centre_offset_x("left")
         self.place({n: 0.0 for n in self.joint_names}, "left_foot", (centre_x, y))
-        self.geometry = self._measure(shape[3])
+        self.geometry = g = self._measure(shape[3])
+        self.sole_box = soles.SoleBox(g.ankle_to_toe_m, g.ankle_to_heel_m, g.half_width_m,
+                                      g.foot_height_m, physics.time_step_s)
         if guide:
             self.add_sagittal_guide()
         self.drive({n: 0.0 for n in self.joint_names})
@@ -187,25 +197,17 @@ class WalkWorld(Simulator):
             moment[side] += c[9] * c[6][0]
             xs[side].append(c[6][0])
         loaded = [s for s in SIDES if xs[s]] if support else []
-        return FootLoads(force, moment, xs, other, self._support(loaded) if loaded
-                         else np.zeros((0, 2)))
+        return FootLoads(force, moment, xs, other, None, self._soles(loaded), self.sole_box)
 
-    def _support(self, sides: list[str]) -> np.ndarray:
-        """The corners (world x, y) of these feet's soles, the support polygon's points, where
-        they were when the contacts were found: PyBullet finds them before a step's
-        integration, so each sole is moved back along its velocity by one time step (a
-        landing foot moves ~5 mm)."""
-        p, g, dt, soles = self._p, self.geometry, self.physics.time_step_s, []
+    def _soles(self, sides: list[str]) -> tuple:
+        """These feet's ``soles.SoleState`` as PyBullet has them now (no numpy: a walk reads
+        them every physics step and finds the margins at its end)."""
+        p, out = self._p, []
         for side in sides:
             st = p.getLinkState(self._robot, self._foot[side], computeLinkVelocity=1,
                                 computeForwardKinematics=1)
-            rot = np.reshape(p.getMatrixFromQuaternion(st[5]), (3, 3))
-            back = -dt * np.array(st[7])  # the rotation over one step, undone (small angle)
-            undo = np.array([[0.0, -back[2], back[1]], [back[2], 0.0, -back[0]],
-                             [-back[1], back[0], 0.0]])
-            soles.append((np.array(st[4]) - dt * np.array(st[6]), rot + undo @ rot))
-        return stability.sole_corners(soles, g.ankle_to_toe_m, g.ankle_to_heel_m,
-                                      g.half_width_m, g.foot_height_m)
+            out.append((st[4], p.getMatrixFromQuaternion(st[5]), st[6], st[7]))
+        return tuple(out)
 
     def ankle_x(self, side: str) -> float:
         """True x (m) of a foot's ankle (simulator truth: scoring and records)."""
