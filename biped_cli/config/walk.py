@@ -27,6 +27,7 @@ ROBOTS = ("thesis10", "biped12")
 # the guide each robot walks with when walk.guide is auto: the thesis robot cannot balance
 # sideways (no ankle roll), the 12-DOF robot balances itself
 ROBOT_GUIDE = {"thesis10": "sagittal", "biped12": "none"}
+WINDOW_SOURCE = "our choice (measured: README, How long a walk takes)"
 OPEN = {"lo_open": True}  # a range whose low end is excluded: > lo
 
 
@@ -149,6 +150,16 @@ class WalkConfig:
     look_full_size_beyond_m: float = _f(2.0, "a ball estimated farther than this (m) is looked "
                                         "at in the full vision.image_width x image_height",
                                         lo=0, hi=50)
+    look_window_radii: float = _f(6.0, "a look with a ball estimate renders and searches only "
+                                  "a square window of its frame around the ball's predicted "
+                                  "pixel, this many predicted ball radii across plus the "
+                                  "margin, and the whole frame if the window finds nothing "
+                                  "(0: always the whole frame)", WINDOW_SOURCE, lo=0, hi=100)
+    look_window_margin_px: int = _f(24, "px the window adds on each side for the error of the "
+                                    "robot's own camera pose estimate", WINDOW_SOURCE, lo=0,
+                                    hi=MAX_IMAGE_PX)
+    look_window_px: tuple[int, int] = _f((64, 320), "the window's side (px) at least and at "
+                                         "most", WINDOW_SOURCE, lo=16, hi=MAX_IMAGE_PX)
     lost_after_misses: int = _f(2, "the ball is lost after this many touchdowns in a row at "
                                 "which it should be in view but is not found", lo=1, hi=1000)
     kick: bool = _f(False, "after a reached stop, step the trailing leg through into the ball "
@@ -184,6 +195,9 @@ class WalkConfig:
         lo, hi = self.stop_band_m
         if not lo < hi:
             problems.append(f"walk.stop_band_m must satisfy 0 <= low < high, got [{lo}, {hi}]")
+        if self.look_window_px[0] > self.look_window_px[1]:
+            problems.append("walk.look_window_px must be [min, max] with min <= max, got "
+                            f"{list(self.look_window_px)}")
         if not self.min_range_m < self.max_range_m:
             problems.append("walk.min_range_m must be > 0 and below walk.max_range_m")
         if not problems:

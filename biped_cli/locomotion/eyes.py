@@ -22,10 +22,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from biped_cli.config import Config
+from biped_cli.errors import ConfigError
 from biped_cli.locomotion import kinematics as kin
 from biped_cli.sim.scene import CameraPose, SceneRenderer, camera_matrices, well_in_view
 from biped_cli.sim.walkworld import WalkWorld
 from biped_cli.vision import features, ranging
+from biped_cli.vision.localization import project
 
 
 @dataclass(frozen=True)
@@ -47,6 +49,7 @@ class Look:
     range_error_m: float | None = None  # range_est_m - range_true_m: the ranging error alone
     camera_est: CameraPose | None = None  # the pose the ball was ranged from
     camera_true: CameraPose | None = None  # where the camera really was
+    window_px: tuple[int, int, int, int] | None = None  # u0, v0, w, h: found in this window
 
     def errors(self) -> dict:
         """The ranging record of this look for run.json / Walk.xlsx (JSON-ready)."""
@@ -60,19 +63,94 @@ def _rot_y(angle: float) -> np.ndarray:
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
+@dataclass(frozen=True)
+class Sighting:
+    """What one look's frame showed: the ball's outline centre and radius in the frame's
+    pixels (None: not found), the frame's RGB and depth buffer (a windowed look's: the
+    window, the rest grey and at the far plane), and the window the ball was found in
+    ((u0, v0, width, height) px; None: the whole frame was searched)."""
+
+    centre_px: tuple[float, float] | None
+    radius_px: float | None
+    rgb: np.ndarray
+    depth: np.ndarray
+    window: tuple[int, int, int, int] | None = None
+
+
 class LiveCamera:
     """The live torso camera's two look sizes (``walk.look_size_px`` for a near ball, the full
     frame beyond ``walk.look_full_size_beyond_m``), its renderer and the ball's reference
-    prepared for each size; the thesis walk's eyes and the free walk's share it."""
+    prepared for each size; the thesis walk's eyes and the free walk's share it.
+
+    With ``walk.look_window_radii`` > 0, a look that has a ball estimate renders and searches
+    only a square window of its frame around the ball's predicted pixel (the frame's crop,
+    ``sim.scene.window_projection``), and the whole frame in the same look if the window
+    finds nothing (``sight``)."""
 
     def _open_camera(self, config: Config, reference_bgr: np.ndarray) -> None:
-        w, h = config.walk.look_size_px
-        self.near_cfg = dataclasses.replace(config.vision, image_width=w, image_height=h)
+        w = config.walk
+        self.near_cfg = dataclasses.replace(config.vision, image_width=w.look_size_px[0],
+                                            image_height=w.look_size_px[1])
         self.far_cfg = config.vision  # full resolution for a far ball
-        self.far_beyond_m = config.walk.look_full_size_beyond_m
+        self.far_beyond_m = w.look_full_size_beyond_m
+        self.window_rule = (w.look_window_radii, w.look_window_margin_px, w.look_window_px)
         self.renderer = SceneRenderer(self.far_cfg).__enter__()
         self.reference = {id(c): features.prepare_reference(reference_bgr, c)
                           for c in (self.near_cfg, self.far_cfg)}
+
+    def window(self, cfg, view, proj, guess_xyz) -> tuple[int, int, int, int] | None:
+        """The window (u0, v0, width, height px) of frame ``cfg`` around the predicted pixel
+        of a ball centred at ``guess_xyz`` (seen from the estimated ``view``, ``proj``): the
+        rule's radii times the predicted radius plus the margin on each side, within its
+        (min, max) px; None without a rule, a prediction, or when it would be the frame."""
+        radii, margin, (lo, hi) = self.window_rule
+        if radii <= 0 or guess_xyz is None:
+            return None
+        px = project(guess_xyz, view, proj, cfg.image_width, cfg.image_height)
+        depth = -float((view @ np.append(np.asarray(guess_xyz, float), 1.0))[2])
+        if px is None or depth <= cfg.ball_radius_m:
+            return None
+        radius_px = proj[1, 1] * cfg.image_height / 2.0 * cfg.ball_radius_m / depth
+        side = int(math.ceil(min(max(radii * radius_px + 2 * margin, lo), hi)))
+        w, h = min(side, cfg.image_width), min(side, cfg.image_height)
+        if (w, h) == (cfg.image_width, cfg.image_height):
+            return None
+        u0 = int(min(max(round(px[0] - w / 2.0), 0), cfg.image_width - w))
+        v0 = int(min(max(round(px[1] - h / 2.0), 0), cfg.image_height - h))
+        return u0, v0, w, h
+
+    def sight(self, cfg, ball_xy, camera: tuple, window) -> Sighting:
+        """Render the frame ``cfg`` from the true ``camera`` (eye, forward, up) with the ball
+        at ``ball_xy`` (None: none), only ``window`` of it if given, and find the ball; a
+        window without the whole ball in it falls back to the whole frame."""
+        eye, fwd, up = (tuple(map(float, v)) for v in camera)
+        pose = {"eye": eye, "target": tuple(np.add(eye, fwd)), "up": up}
+        if window is not None:
+            u0, v0, w, h = window
+            shot = self.renderer.render(ball_xy, width=w, height=h, **pose,
+                                        window=(u0, v0, cfg.image_width, cfg.image_height))
+            # searched in place in a frame of its own size: the detector's outline model
+            # takes the principal point at the frame's centre and its focal length from
+            # the frame's height (the grey beyond the window gives it nothing to match)
+            rgb = np.full((cfg.image_height, cfg.image_width, 3), 128, np.uint8)
+            rgb[v0:v0 + h, u0:u0 + w] = shot.rgb
+            det = self._detect(cfg, np.ascontiguousarray(rgb[..., ::-1]))
+            if det is not None and _inside((det.centre_px[0] - u0, det.centre_px[1] - v0),
+                                           det.radius_px, w, h):
+                depth = np.ones((cfg.image_height, cfg.image_width), np.float32)
+                depth[v0:v0 + h, u0:u0 + w] = shot.depth
+                return Sighting(det.centre_px, det.radius_px, rgb, depth, window)
+        shot = self.renderer.render(ball_xy, width=cfg.image_width, height=cfg.image_height,
+                                    **pose)
+        det = self._detect(cfg, shot.bgr)
+        return Sighting(None if det is None else det.centre_px,
+                        None if det is None else det.radius_px, shot.rgb, shot.depth)
+
+    def _detect(self, cfg, bgr: np.ndarray):
+        try:
+            return features.detect(self.reference[id(cfg)], bgr, cfg)
+        except ConfigError:  # a window of no texture (beyond the ground): nothing to find
+            return None
 
     def close(self) -> None:
         """Release the renderer's client."""
@@ -114,22 +192,21 @@ class Eyes(LiveCamera):
         ball = self.world.ball_position()
         far = ball_x_guess is None or ball_x_guess - hip_x_est > self.far_beyond_m
         cfg = self.far_cfg if far else self.near_cfg
-        shot = self.renderer.render(
-            None if ball is None else (float(ball[0]), float(ball[1])),
-            eye=tuple(eye), target=tuple(np.add(eye, fwd)), up=tuple(up),
-            width=cfg.image_width, height=cfg.image_height)
         est = self._estimated_camera(hip_x_est, hip_z_est, pitch)
         view, proj = camera_matrices(cfg, est)
         expected = ball_x_guess is not None and well_in_view(cfg, view, proj, (ball_x_guess, 0.0))
-        det = features.detect(self.reference[id(cfg)], shot.bgr, cfg)
-        found = None if det is None else ranging.range_ball(
-            det.centre_px, det.radius_px, view, proj, cfg.image_width, cfg.image_height, cfg,
-            shot.depth)
+        guess = None if ball_x_guess is None else (ball_x_guess, 0.0, cfg.ball_radius_m)
+        seen = self.sight(cfg, None if ball is None else (float(ball[0]), float(ball[1])),
+                          (eye, fwd, up), self.window(cfg, view, proj, guess))
+        found = None if seen.centre_px is None else ranging.range_ball(
+            seen.centre_px, seen.radius_px, view, proj, cfg.image_width, cfg.image_height, cfg,
+            seen.depth)
         true_cam = CameraPose(tuple(map(float, eye)), tuple(map(float, fwd)),
                               tuple(map(float, up)), "true")
         out = Look(t_s, expected, found is not None,
-                   None if found is None else found.world_xyz_m[0], shot.rgb,
-                   camera_est=est, camera_true=true_cam, **self._errors(found, ball, eye))
+                   None if found is None else found.world_xyz_m[0], seen.rgb,
+                   camera_est=est, camera_true=true_cam, window_px=seen.window,
+                   **self._errors(found, ball, eye))
         self.looks.append(out)
         return out
 
@@ -145,6 +222,12 @@ class Eyes(LiveCamera):
                        ball_x_error_m=found.world_xyz_m[0] - truth_x, range_est_m=found.range_m,
                        range_error_m=found.range_m - out["range_true_m"])
         return out
+
+
+def _inside(centre_px, radius_px: float, width: int, height: int) -> bool:
+    """Whether a ball's outline lies wholly inside an image (a window's edge cuts none)."""
+    (u, v), r = centre_px, radius_px
+    return r <= u <= width - r and r <= v <= height - r
 
 
 def hip_estimate(world: WalkWorld, ankle_x_est: float, pitch: float, leg) -> tuple[float, float]:

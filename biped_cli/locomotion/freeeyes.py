@@ -20,7 +20,7 @@ from biped_cli.config import Config
 from biped_cli.locomotion.eyes import LiveCamera
 from biped_cli.sim.freeworld import FreeWorld
 from biped_cli.sim.scene import CameraPose, camera_matrices, well_in_view
-from biped_cli.vision import features, ranging
+from biped_cli.vision import ranging
 
 RANGINGS = {"camera": "camera model (apparent size and ground ray at the estimated pose)",
             "depth": "depth buffer (an idealised range sensor)"}
@@ -92,23 +92,21 @@ class FreeEyes(LiveCamera):
         eye, fwd, up = self.world.camera_pose()
         ball = self.world.ball_position()
         truth = None if ball is None else (float(ball[0]), float(ball[1]))
-        shot = self.renderer.render(truth, eye=tuple(eye), target=tuple(np.add(eye, fwd)),
-                                    up=tuple(up), width=cfg.image_width,
-                                    height=cfg.image_height)
         view, proj = camera_matrices(cfg, self.estimated_camera(torso_pos, torso_rot))
         expected = guess_xy is not None and well_in_view(cfg, view, proj, guess_xy)
-        det = features.detect(self.reference[id(cfg)], shot.bgr, cfg)
-        est = None
-        if det is not None and not _whole(det.centre_px, det.radius_px, cfg):
-            det = None  # a ball cut by the frame's edge: its centre is not where it seems
-        rng = None if det is None else ranging.range_ball(
-            det.centre_px, det.radius_px, view, proj, cfg.image_width, cfg.image_height, cfg,
-            shot.depth)
+        guess = None if guess_xy is None else (*map(float, guess_xy), cfg.ball_radius_m)
+        seen = self.sight(cfg, truth, (eye, fwd, up), self.window(cfg, view, proj, guess))
+        est, found = None, seen.centre_px is not None
+        if found and not _whole(seen.centre_px, seen.radius_px, cfg):
+            found = False  # a ball cut by the frame's edge: its centre is not where it seems
+        rng = None if not found else ranging.range_ball(
+            seen.centre_px, seen.radius_px, view, proj, cfg.image_width, cfg.image_height, cfg,
+            seen.depth)
         if rng is not None:
             est = (float(rng.world_xyz_m[0]), float(rng.world_xyz_m[1]))
         true_range = None if ball is None or rng is None else float(
             np.linalg.norm(np.asarray(ball) - np.asarray(eye)))
-        out = FreeLook(t_s, expected, est is not None, est, truth, shot.rgb,
+        out = FreeLook(t_s, expected, est is not None, est, truth, seen.rgb,
                        None if rng is None else float(rng.range_m), true_range)
         self.looks.append(out)
         return out

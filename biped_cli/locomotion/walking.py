@@ -132,7 +132,9 @@ def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
             task.run(watch.after_tick)
             looks = [] if watch.eyes is None else [
                 {"t_s": k.t_s, "expected_in_view": k.expected_in_view, "found": k.found,
-                 "ball_x_est_m": k.ball_x_est_m} for k in watch.eyes.looks]
+                 "ball_x_est_m": k.ball_x_est_m,
+                 "window_px": None if k.window_px is None else list(k.window_px)}
+                for k in watch.eyes.looks]
             result = task.score(watch.lost, looks, watch.film, t0)
             if cfg.kick and result.outcome is Outcome.REACHED:
                 kicked = kick(task, cfg, watch.after_tick)

@@ -140,6 +140,18 @@ def camera_matrices(cfg: VisionConfig, cam: CameraPose) -> tuple[np.ndarray, np.
     return np.asarray(view).reshape(4, 4).T, np.asarray(proj).reshape(4, 4).T
 
 
+def window_projection(fov_deg: float, near_m: float, far_m: float, window, size) -> list:
+    """PyBullet's (flat, column-major) projection of a window of a frame: ``window`` =
+    (u0, v0, frame width, frame height) px, ``size`` = the window's (width, height) px. An
+    off-axis frustum at the frame's pixel scale (its vertical ``fov_deg``), so each window
+    pixel is the frame's pixel (u0 + u, v0 + v); rows count down from the top."""
+    (u0, v0, frame_w, frame_h), top = window, near_m * math.tan(math.radians(fov_deg) / 2.0)
+    px, right = 2.0 * top / frame_h, top * frame_w / frame_h  # a pixel on the near plane
+    return list(pybullet.computeProjectionMatrix(-right + u0 * px, -right + (u0 + size[0]) * px,
+                                                 top - (v0 + size[1]) * px, top - v0 * px,
+                                                 near_m, far_m))
+
+
 def _look_rotation(axis: np.ndarray, roll_deg: float) -> list[float]:
     """Quaternion turning the ball's pentagon direction onto axis, then rolling about it."""
     pentagon = scene_assets.icosahedron_vertices()[0]
@@ -201,18 +213,23 @@ class SceneRenderer:
     def render(self, ball_xy=None, rotation_deg: float = 0.0, *,
                eye=None, target=None, up=None, width=None, height=None,
                fov_deg=None, ground=True, distractors=False,
-               orientation_xyzw=None, light=None) -> RenderedScene:
+               orientation_xyzw=None, light=None, window=None) -> RenderedScene:
         """Render the frame with the ball at ball_xy (None: no ball) rotated in-plane;
         distractors adds a white line and two boxes; orientation_xyzw (a quaternion)
         replaces the pentagon-facing-the-camera orientation; light = (direction towards the
-        light, ambient, diffuse, specular) replaces the soft default from above the camera."""
+        light, ambient, diffuse, specular) replaces the soft default from above the camera.
+        ``window`` = (u0, v0, frame width, frame height), with a custom camera: render only
+        the ``width`` x ``height`` px whose top-left pixel is (u0, v0) of that frame, the
+        frame's crop (``window_projection``); the scene's matrices are then the window's."""
         cfg, c = self.cfg, self.client
         w, h = width or cfg.image_width, height or cfg.image_height
         view, proj, cam = self.view, self.proj, self.camera
         if eye is not None:  # a custom camera, e.g. the reference close-up
             view = np.asarray(pybullet.computeViewMatrix(eye, target, up)).reshape(4, 4).T
-            proj = np.asarray(pybullet.computeProjectionMatrixFOV(
-                fov_deg or cfg.fov_deg, w / h, cfg.near_m, cfg.far_m)).reshape(4, 4).T
+            fov = fov_deg or cfg.fov_deg
+            proj = np.asarray(pybullet.computeProjectionMatrixFOV(fov, w / h, cfg.near_m, cfg.far_m)
+                              if window is None else window_projection(
+                                  fov, cfg.near_m, cfg.far_m, window, (w, h))).reshape(4, 4).T
             cam = CameraPose(tuple(eye), tuple(np.subtract(target, eye)), tuple(up), "custom")
         elif ball_xy is not None:
             self.check_in_view(ball_xy)
