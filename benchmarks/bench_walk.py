@@ -13,6 +13,7 @@ with no camera; the ratio is the second walk's loop (looks and frames included) 
 from __future__ import annotations
 
 import os
+import resource
 import tempfile
 import time
 from collections import defaultdict
@@ -47,6 +48,12 @@ def _timed(owner, name: str, label: str) -> None:
     setattr(owner, name, wrapper)
 
 
+def _children_cpu() -> float:
+    """CPU seconds of this process's finished children: the walk's film crew."""
+    use = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return use.ru_utime + use.ru_stime
+
+
 def main() -> None:
     cfg = resolve(None, {"walk": {"robot": "thesis10"}})  # the guided thesis walk
     _timed(walkworld.WalkWorld, "render_side", "side view (walk.gif)")
@@ -58,9 +65,9 @@ def main() -> None:
         SPENT.clear()
         CPU.clear()
         CALLS.clear()
-        t0 = time.perf_counter()
+        t0, kids = time.perf_counter(), _children_cpu()
         out = run_walk(cfg, WalkRequest((3.0, 0.0), tmp, tmp / "lookup.sqlite"))
-        wall = time.perf_counter() - t0
+        wall, film_cpu = time.perf_counter() - t0, _children_cpu() - kids
         info, t = out.info, out.info["timings_s"]
         print(f"{label}: {wall:.2f} s wall; outcome {info['outcome']}, gap "
               f"{info['stop_gap_m']:.3f} m, {info['steps']} steps, phase {info['phase']}")
@@ -68,6 +75,9 @@ def main() -> None:
         print("  inside: " + ", ".join(f"{k} {SPENT[k]:.2f} s ({CALLS[k]} calls)" for k in SPENT
                                        if k != "walk loop"))
         print(f"  real-time factor of the walk: {t['simulated_s'] / t['walk_s']:.1f}")
+        print(f"  the film's process (locomotion.film, its start-up included): {film_cpu:.2f} s "
+              f"CPU; the walk waited {SPENT['walk loop'] - t['walk_s']:.2f} s for its frames "
+              "after the loop (in no split above)")
     phys = cfg.physics
     c0 = time.process_time()
     bare, steps = bare_walk(resolve_urdf(phys.urdf), t["simulated_s"], phys.time_step_s,
