@@ -142,14 +142,16 @@ class LiveCamera:
                 return Sighting(det.centre_px, det.radius_px, rgb, depth, window)
         shot = self.renderer.render(ball_xy, width=cfg.image_width, height=cfg.image_height,
                                     **pose)
-        det = self._detect(cfg, shot.bgr)
+        det = features.detect(self.reference[id(cfg)], shot.bgr, cfg)
         return Sighting(None if det is None else det.centre_px,
                         None if det is None else det.radius_px, shot.rgb, shot.depth)
 
     def _detect(self, cfg, bgr: np.ndarray):
+        """The window's detection; None for a window of no texture (nothing to find there:
+        the whole frame is searched next, and that search's errors are the look's)."""
         try:
             return features.detect(self.reference[id(cfg)], bgr, cfg)
-        except ConfigError:  # a window of no texture (beyond the ground): nothing to find
+        except ConfigError:
             return None
 
     def close(self) -> None:
