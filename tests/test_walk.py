@@ -75,6 +75,8 @@ def test_walk_reaches_the_ball_and_writes_its_folder(cli, tmp_path):
     assert command.startswith("biped walk --robot thesis10 --ball 1.1 0")
     with Image.open(folder / "walk.gif") as gif:
         assert gif.n_frames > 10 and gif.size[0] >= 640 and gif.size[0] > gif.size[1]
+    t = info["timings_s"]  # the wait for the film's process is timed apart from the walk
+    assert t["film_wait_s"] >= 0.0 and t["walk_s"] > 0.0 and "outputs_s" in t
     # the ball per tick (truth), the conventions and the aids stated in run.json (issue 20)
     import pandas as pd
 

@@ -100,6 +100,7 @@ def walk(
             f"walked, stop gap {info['stop_gap_m']:.3f} m{heading}, falls {info['falls']} "
             f"(guide {info['guide']}, trajectory {info['trajectory']}); walk "
             f"{t['walk_s']:.2f} s wall for {t['simulated_s']:.1f} s simulated"
+            + (f", then {t['film_wait_s']:.2f} s for the film" if t.get("film_wait_s") else "")
         )
         if "kick" in info:
             out.print(kick_line(info))

@@ -213,6 +213,7 @@ def run_walk(config: Config, req: WalkRequest, say=None, progress=None) -> WalkO
         result = walk(config, ref, xy, info["seen_ball_xy_m"][0], slip,
                       reference_bgr=load_reference(config.vision))
         timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
+        timings["film_wait_s"] = result.film_wait_s  # after the walk, for the film's frames
         info.update(result_info(result), **metrics.summary(result, ref),
                     ticks_csv=TICK_CONVENTIONS)
     with atomic_dir(folder) as tmp:

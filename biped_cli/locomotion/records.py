@@ -61,6 +61,7 @@ class WalkResult:
     looks: list = field(default_factory=list)  # re-localizations: t, expected, found, x
     film: list = field(default_factory=list)  # (t_s, side view RGB, last torso view RGB)
     kick: dict | None = None  # the kick after a reached stop (locomotion.kick), if asked
+    film_wait_s: float = 0.0  # wall time waiting for the film's process after the walk
 
     @property
     def falls(self) -> int:

@@ -138,11 +138,13 @@ def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
             result = task.score(watch.lost, looks, watch.film, t0)
             if cfg.kick and result.outcome is Outcome.REACHED:
                 kicked = kick(task, cfg, watch.after_tick)
+            t_film = time.perf_counter()
             watch.developed()
+            film_wait = time.perf_counter() - t_film  # not the walk's: the film's process
         finally:
             watch.close()
         if kicked is not None:  # the ticks and the clocks run on through the kick
             result = dataclasses.replace(
-                result, kick=kicked, sim_s=world.sim_time_s, wall_s=time.perf_counter() - t0,
-                ticks=task.ticks())
-    return result
+                result, kick=kicked, sim_s=world.sim_time_s,
+                wall_s=t_film - t0, ticks=task.ticks())
+    return dataclasses.replace(result, film_wait_s=film_wait)
