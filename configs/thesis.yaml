@@ -112,6 +112,8 @@ vision:
   refine_outline: true  # refine the centre on the ball's round outline near the matched position (the ball may show another side than the reference) [measured]
   outline_cue: colour  # what the outline refinement fits: colour (the ball's rim on a ball-vs-ground colour model learnt around the detection) or grey (grey-level edges); colour falls back to grey [measured, docs/vision.md]
   disc_fallback_ncc: 0.82  # when the colour outline's edges give no outline, a fit correlating under this takes the disc of the most ball-like colour instead (a fit correlating better is nearer the reference's side: its own centre is kept) [measured, docs/vision.md]
+  learned_placer: true  # after the outline, a small network trained on the tune part of the ball set (vision/placer.py) scores circles about the fit and may move the centre (see placer_margin) [measured, docs/vision.md]
+  placer_margin: 3.0  # the learned placer's best circle replaces the outline's only when it scores this many logits higher [measured, tune part only (docs/vision.md)]
   trusted_ncc: 0.85  # the fitted centre is kept, not refined on the outline, when the warped reference correlates at least this well (the scene shows the reference's side) [measured]
   measure_outline: true  # measure the ball's radius on its outline (sub-pixel) rather than take the fitted transform's scale, which perspective makes a few % small (ranging by size needs it) [measured, docs/vision.md]
   outline_radius_tolerance: 0.15  # the outline's radius is kept only within this fraction of the transform's (else clutter won) [measured]

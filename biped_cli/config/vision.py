@@ -134,6 +134,13 @@ class VisionConfig:
                                   "ball-like colour instead (a fit correlating better is "
                                   "nearer the reference's side: its own centre is kept)",
                                   "measured, docs/vision.md")
+    learned_placer: bool = _f(True, "after the outline, a small network trained on the tune "
+                              "part of the ball set (vision/placer.py) scores circles about "
+                              "the fit and may move the centre (see placer_margin)",
+                              "measured, docs/vision.md")
+    placer_margin: float = _f(3.0, "the learned placer's best circle replaces the outline's "
+                              "only when it scores this many logits higher", "measured, "
+                              "tune part only (docs/vision.md)")
     trusted_ncc: float = _f(0.85, "the fitted centre is kept, not refined on the outline, when "
                             "the warped reference correlates at least this well (the scene "
                             "shows the reference's side)", "measured")

@@ -44,6 +44,7 @@ from biped_cli.vision.ballmask import refine_on_colour
 from biped_cli.vision.candidates import contrast_blobs, contrast_peaks, vote_candidates
 from biped_cli.vision.detectors import available_detectors, features, make_detector
 from biped_cli.vision.matching import match, search_region, verify
+from biped_cli.vision.placer import load_placer, replace_centre
 from biped_cli.vision.reference import Reference, as_bgr, prepare_reference
 from biped_cli.vision.silhouette import outline_radius, refine_centre
 
@@ -77,7 +78,7 @@ class Detection:
     inliers: np.ndarray  # (K,) bool
     radius_source: str = "transform"  # "outline": measured on the outline (see detect)
     view: int = 0  # which view of the reference verified (0: the reference itself)
-    centre_source: str = "transform"  # or "colour outline", "grey outline" (see _place)
+    centre_source: str = "transform"  # or "colour outline", "grey outline", "learned placer"
 
 
 def work_image(scene_bgr: np.ndarray, cfg: VisionConfig) -> tuple[np.ndarray, float]:
@@ -252,6 +253,7 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
         focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
         spread = float(np.sqrt(sv[0] / sv[1]))
         rr, inside = (0.85 / spread, 1.15 * spread), found["pts"][inl[:, 1], :2]
+        fitted = (np.asarray(centre), radius)
         refined = None
         if cfg.outline_cue == "colour":
             refined = refine_on_colour(as_bgr(scene_bgr, "scene"), f, centre, radius,
@@ -266,6 +268,9 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
             placed = "transform"
         else:
             centre, radius = np.asarray(refined[0]), refined[1]
+        learned = _learned(fitted, (centre, radius), inside, scene_bgr, f, cfg)
+        if learned is not None:
+            (centre, radius), placed = learned, "learned placer"
     # The transform's scale is that of the matched panels, which perspective makes a few %
     # off the outline's; ranging by size needs the outline's own across-radius.
     focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
@@ -274,3 +279,13 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
     if measured is not None and abs(measured / radius - 1.0) < cfg.outline_radius_tolerance:
         radius, source = measured, "outline"
     return centre, radius, source, placed
+
+
+def _learned(fitted, placed, inside, scene_bgr, f: float, cfg: VisionConfig):
+    """The learned placer's circle (work px) where it clearly beats the outline's, else None
+    (also when no placer is shipped)."""
+    placer = load_placer() if cfg.learned_placer else None
+    if placer is None:
+        return None
+    return replace_centre(placer, as_bgr(scene_bgr, "scene"), f, fitted, placed, inside,
+                          cfg.outline_search, cfg.placer_margin)
