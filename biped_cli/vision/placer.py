@@ -46,8 +46,12 @@ class Placer:
 
     def score(self, x: np.ndarray) -> np.ndarray:
         """Logit (N,) that each circle of features x (N, N_FEATURES) is the ball's outline."""
-        z = (np.asarray(x, np.float64) - self.mean) / self.scale
-        return np.tanh(z @ self.w1 + self.b1) @ self.w2 + self.b2
+        # float32 and OpenCV's gemm: ~1 600 circles a frame, and numpy's threaded BLAS costs
+        # several times more than the product itself at this size on a loaded machine.
+        f32 = lambda v: np.ascontiguousarray(v, np.float32)  # noqa: E731
+        z = (f32(x).reshape(-1, len(self.mean)) - f32(self.mean)) / f32(self.scale)
+        h = np.tanh(cv2.gemm(z, f32(self.w1), 1.0, None, 0.0) + f32(self.b1))
+        return cv2.gemm(h, f32(self.w2).reshape(-1, 1), 1.0, None, 0.0)[:, 0] + self.b2
 
     def save(self, path: Path) -> None:
         """Write the weights as a .npz file."""
@@ -83,8 +87,8 @@ def maps(frame_bgr: np.ndarray, prob: np.ndarray, scale: float, origin) -> dict:
     g = cv2.GaussianBlur(g, (0, 0), 1.0)
     gx, gy = cv2.Sobel(g, cv2.CV_32F, 1, 0), cv2.Sobel(g, cv2.CV_32F, 0, 1)
     med = float(np.median(np.hypot(gx, gy))) + 1.0
-    return dict(p=cv2.GaussianBlur(prob.astype(np.float32), (0, 0), 1.0) / 255.0,
-                gx=gx / med, gy=gy / med)
+    p = cv2.GaussianBlur(prob.astype(np.float32), (0, 0), 1.0) / 255.0
+    return dict(p=p, gx=gx / med, gy=gy / med, stack=np.dstack([p, gx / med, gy / med]))
 
 
 def features(m: dict, centres, radii) -> np.ndarray:
@@ -94,10 +98,10 @@ def features(m: dict, centres, radii) -> np.ndarray:
     ray = rs[:, None, None] * _RADII[None, :, None]
     mx = np.ascontiguousarray((cs[:, 0, None, None] + ray * _COS).reshape(n, -1))
     my = np.ascontiguousarray((cs[:, 1, None, None] + ray * _SIN).reshape(n, -1))
-    at = lambda img: cv2.remap(img, mx, my, cv2.INTER_LINEAR,  # noqa: E731
-                               borderMode=cv2.BORDER_REPLICATE).reshape(n, k, a)
-    p = at(m["p"])
-    radial = np.abs(at(m["gx"]) * _COS + at(m["gy"]) * _SIN)  # grey edge across the rays
+    at = cv2.remap(m["stack"], mx, my, cv2.INTER_LINEAR,
+                   borderMode=cv2.BORDER_REPLICATE).reshape(n, k, a, 3)
+    p = at[..., 0]
+    radial = np.abs(at[..., 1] * _COS + at[..., 2] * _SIN)  # grey edge across the rays
     return np.concatenate([_quantiles(p).reshape(n, -1), _quantiles(radial[:, 2:5]).reshape(n, -1),
                            _quantiles(p[:, 2] - p[:, 4]), _quantiles(radial[:, 3] - radial[:, 5])],
                           axis=1)
@@ -127,9 +131,8 @@ def search(placer: Placer, m: dict, centre, radius: float, window: float = 0.8,
         cs, rs = np.repeat(grid, len(rel), 0), np.tile(r0 * rel, len(grid))
         if inside is not None and len(inside):
             pts = np.asarray(inside, np.float64)
-            reach = np.hypot(cs[:, None, 0] - pts[None, :, 0],
-                             cs[:, None, 1] - pts[None, :, 1]).max(axis=1)
-            ok = reach <= rs + 1.5
+            reach = np.sqrt(((grid[:, None, :] - pts[None]) ** 2).sum(-1).max(axis=1))
+            ok = np.repeat(reach, len(rel)) <= rs + 1.5
             if not ok.any():
                 return None
             cs, rs = cs[ok], rs[ok]
