@@ -124,8 +124,15 @@ def _disc_kernels(r: float, ring: float):
     return (d <= r).astype(np.float32), ((d > r) & (d <= ring * r)).astype(np.float32)
 
 
+def work_map(frame_bgr: np.ndarray, f: float, centre_px, radius_px: float, inside_px=None):
+    """``ball_probability`` about a fit given in work pixels (f: work px per frame px)."""
+    return ball_probability(frame_bgr, np.divide(centre_px, f), radius_px / f,
+                            None if inside_px is None else np.asarray(inside_px) / f)
+
+
 def refine_on_colour(frame_bgr: np.ndarray, f: float, centre_px, radius_px: float,
-                     search: float, radius_range, inside_px=None, disc_fallback: bool = False):
+                     search: float, radius_range, inside_px=None, disc_fallback: bool = False,
+                     got=None):
     """Centre and radius (work px) of the outline on the ball-probability map, or None.
 
     The outline is searched on the map's edges; with ``disc_fallback``, when no edge outline
@@ -133,11 +140,12 @@ def refine_on_colour(frame_bgr: np.ndarray, f: float, centre_px, radius_px: floa
     by a narrow edge search from it.
 
     frame_bgr is the frame at its own size and f the work pixels per frame pixel; centre_px,
-    radius_px and inside_px (the matched points) are in work pixels, as is the answer.
+    radius_px and inside_px (the matched points) are in work pixels, as is the answer. got:
+    ``work_map`` of these, when the caller has it already.
     """
-    got = ball_probability(frame_bgr, np.divide(centre_px, f), radius_px / f,
-                           None if inside_px is None else np.asarray(inside_px) / f)
     if got is None:
+        got = work_map(frame_bgr, f, centre_px, radius_px, inside_px)
+    if got is False or got is None:
         return None
     prob, s, (x0, y0) = got
     to_crop = lambda p: (np.asarray(p, np.float64) / f - (x0, y0)) * s  # noqa: E731

@@ -40,7 +40,7 @@ import numpy as np
 
 from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError
-from biped_cli.vision.ballmask import refine_on_colour
+from biped_cli.vision.ballmask import refine_on_colour, work_map
 from biped_cli.vision.candidates import contrast_blobs, contrast_peaks, vote_candidates
 from biped_cli.vision.detectors import available_detectors, features, make_detector
 from biped_cli.vision.matching import match, search_region, verify
@@ -254,11 +254,15 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
         spread = float(np.sqrt(sv[0] / sv[1]))
         rr, inside = (0.85 / spread, 1.15 * spread), found["pts"][inl[:, 1], :2]
         fitted = (np.asarray(centre), radius)
-        refined = None
+        refined, frame = None, as_bgr(scene_bgr, "scene")
+        # The colour model about the fit, learnt once for the outline and the learned placer
+        # (False: it cannot be learnt here).
+        got = work_map(frame, f, centre, radius, inside) or False \
+            if cfg.outline_cue == "colour" or cfg.learned_placer else None
         if cfg.outline_cue == "colour":
-            refined = refine_on_colour(as_bgr(scene_bgr, "scene"), f, centre, radius,
-                                       cfg.outline_search, rr, inside,
-                                       disc_fallback=found["ncc"] < cfg.disc_fallback_ncc)
+            refined = refine_on_colour(frame, f, centre, radius, cfg.outline_search, rr, inside,
+                                       disc_fallback=found["ncc"] < cfg.disc_fallback_ncc,
+                                       got=got)
             placed = "colour outline"
         if refined is None:
             refined = refine_centre(gray, centre, radius, cfg.outline_search, focal,
@@ -268,7 +272,7 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
             placed = "transform"
         else:
             centre, radius = np.asarray(refined[0]), refined[1]
-        learned = _learned(fitted, (centre, radius), inside, scene_bgr, f, cfg)
+        learned = _learned(fitted, (centre, radius), inside, frame, f, cfg, got)
         if learned is not None:
             (centre, radius), placed = learned, "learned placer"
     # The transform's scale is that of the matched panels, which perspective makes a few %
@@ -281,11 +285,11 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
     return centre, radius, source, placed
 
 
-def _learned(fitted, placed, inside, scene_bgr, f: float, cfg: VisionConfig):
+def _learned(fitted, placed, inside, frame, f: float, cfg: VisionConfig, got):
     """The learned placer's circle (work px) where it clearly beats the outline's, else None
     (also when no placer is shipped)."""
     placer = load_placer() if cfg.learned_placer else None
     if placer is None:
         return None
-    return replace_centre(placer, as_bgr(scene_bgr, "scene"), f, fitted, placed, inside,
-                          cfg.outline_search, cfg.placer_margin)
+    return replace_centre(placer, frame, f, fitted, placed, inside, cfg.outline_search,
+                          cfg.placer_margin, got)

@@ -23,7 +23,7 @@ import cv2
 import numpy as np
 
 from biped_cli.assets import asset_path
-from biped_cli.vision.ballmask import ball_probability
+from biped_cli.vision.ballmask import work_map
 
 PLACER_FILE = "ball_placer.npz"
 _ANGLES = np.linspace(0.0, 2.0 * np.pi, 48, endpoint=False).astype(np.float32)
@@ -173,13 +173,13 @@ def train(x: np.ndarray, y: np.ndarray, hidden: int = 24, epochs: int = 60,
     return Placer(mean, scale, params[0], params[1], params[2], float(params[3][0]))
 
 
-def circle_maps(frame_bgr: np.ndarray, f: float, centre, radius: float, inside):
+def circle_maps(frame_bgr: np.ndarray, f: float, centre, radius: float, inside, got=None):
     """The probability map about a fitted ball (work px in, as ``ballmask``) and its
     features' maps: (maps, to_map, from_map, map px per work px), or None where the map
-    cannot be learnt."""
-    got = ball_probability(frame_bgr, np.divide(centre, f), radius / f,
-                           None if inside is None else np.asarray(inside) / f)
+    cannot be learnt. got: ``ballmask.work_map`` of these, when the caller has it."""
     if got is None:
+        got = work_map(frame_bgr, f, centre, radius, inside)
+    if got is None or got is False:
         return None
     prob, s, (x0, y0) = got
     to_map = lambda p: (np.asarray(p, np.float64) / f - (x0, y0)) * s  # noqa: E731
@@ -188,13 +188,13 @@ def circle_maps(frame_bgr: np.ndarray, f: float, centre, radius: float, inside):
 
 
 def replace_centre(placer: Placer, frame_bgr: np.ndarray, f: float, fitted, placed,
-                   inside, window: float, margin: float):
+                   inside, window: float, margin: float, got=None):
     """The learned placer's circle (centre, radius, work px) when it scores ``margin`` logits
     above the circle already placed, else None.
 
     fitted and placed are (centre, radius) in work px: the transform's (the search window is
-    about it, as in training) and the outline's."""
-    got = circle_maps(frame_bgr, f, fitted[0], fitted[1], inside)
+    about it, as in training) and the outline's; got as for ``circle_maps``."""
+    got = circle_maps(frame_bgr, f, fitted[0], fitted[1], inside, got)
     if got is None:
         return None
     m, to_map, from_map, s = got
