@@ -2,8 +2,9 @@
 
 ``features.detect(reference, scene, cfg)`` is the entry point; ``detectors`` builds feature
 detectors from the table in ``biped_cli.config.vision``; ``reference``, ``candidates``,
-``matching``, ``msac`` and ``silhouette`` are its steps; ``localization`` maps pixels to the
-world; ``drawing`` renders the thesis figures from a ``Detection``. Modules here import only
+``matching``, ``msac``, ``silhouette``, ``ballmask`` and ``placer`` are its steps;
+``localization`` maps pixels to the world; ``drawing`` renders the thesis figures from a
+``Detection``. Modules here import only
 numpy, OpenCV and ``biped_cli.config``, ``errors``, ``atomic`` and ``assets``
 (``tests/test_layout.py`` checks it); running a detection and writing its outputs is
 ``biped_cli.experiments.detection``.
