@@ -40,10 +40,11 @@ import numpy as np
 
 from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError
-from biped_cli.vision.ballmask import refine_on_colour
+from biped_cli.vision.ballmask import refine_on_colour, work_map
 from biped_cli.vision.candidates import contrast_blobs, contrast_peaks, vote_candidates
 from biped_cli.vision.detectors import available_detectors, features, make_detector
 from biped_cli.vision.matching import match, search_region, verify
+from biped_cli.vision.placer import load_placer, replace_centre
 from biped_cli.vision.reference import Reference, as_bgr, prepare_reference
 from biped_cli.vision.silhouette import outline_radius, refine_centre
 
@@ -77,7 +78,7 @@ class Detection:
     inliers: np.ndarray  # (K,) bool
     radius_source: str = "transform"  # "outline": measured on the outline (see detect)
     view: int = 0  # which view of the reference verified (0: the reference itself)
-    centre_source: str = "transform"  # or "colour outline", "grey outline" (see _place)
+    centre_source: str = "transform"  # or "colour outline", "grey outline", "learned placer"
 
 
 def work_image(scene_bgr: np.ndarray, cfg: VisionConfig) -> tuple[np.ndarray, float]:
@@ -252,11 +253,16 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
         focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
         spread = float(np.sqrt(sv[0] / sv[1]))
         rr, inside = (0.85 / spread, 1.15 * spread), found["pts"][inl[:, 1], :2]
-        refined = None
+        fitted = (np.asarray(centre), radius)
+        refined, frame = None, as_bgr(scene_bgr, "scene")
+        # The colour model about the fit, learnt once for the outline and the learned placer
+        # (False: it cannot be learnt here).
+        got = work_map(frame, f, centre, radius, inside) or False \
+            if cfg.outline_cue == "colour" or cfg.learned_placer else None
         if cfg.outline_cue == "colour":
-            refined = refine_on_colour(as_bgr(scene_bgr, "scene"), f, centre, radius,
-                                       cfg.outline_search, rr, inside,
-                                       disc_fallback=found["ncc"] < cfg.disc_fallback_ncc)
+            refined = refine_on_colour(frame, f, centre, radius, cfg.outline_search, rr, inside,
+                                       disc_fallback=found["ncc"] < cfg.disc_fallback_ncc,
+                                       got=got)
             placed = "colour outline"
         if refined is None:
             refined = refine_centre(gray, centre, radius, cfg.outline_search, focal,
@@ -266,6 +272,9 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
             placed = "transform"
         else:
             centre, radius = np.asarray(refined[0]), refined[1]
+        learned = _learned(fitted, (centre, radius), inside, frame, f, cfg, got)
+        if learned is not None:
+            (centre, radius), placed = learned, "learned placer"
     # The transform's scale is that of the matched panels, which perspective makes a few %
     # off the outline's; ranging by size needs the outline's own across-radius.
     focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
@@ -274,3 +283,13 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
     if measured is not None and abs(measured / radius - 1.0) < cfg.outline_radius_tolerance:
         radius, source = measured, "outline"
     return centre, radius, source, placed
+
+
+def _learned(fitted, placed, inside, frame, f: float, cfg: VisionConfig, got):
+    """The learned placer's circle (work px) where it clearly beats the outline's, else None
+    (also when no placer is shipped)."""
+    placer = load_placer() if cfg.learned_placer else None
+    if placer is None:
+        return None
+    return replace_centre(placer, frame, f, fitted, placed, inside, cfg.outline_search,
+                          cfg.placer_margin, got)
