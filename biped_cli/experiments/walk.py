@@ -212,8 +212,7 @@ def run_walk(config: Config, req: WalkRequest, say=None, progress=None) -> WalkO
 
         result = walk(config, ref, xy, info["seen_ball_xy_m"][0], slip,
                       reference_bgr=load_reference(config.vision))
-        timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
-        timings["film_wait_s"] = result.film_wait_s  # after the walk, for the film's frames
+        timings.update(_walk_timings(result))
         info.update(result_info(result), **metrics.summary(result, ref),
                     ticks_csv=TICK_CONVENTIONS)
     with atomic_dir(folder) as tmp:
@@ -228,6 +227,12 @@ def run_walk(config: Config, req: WalkRequest, say=None, progress=None) -> WalkO
             "timings_s": timings,
         })
     return WalkOutcome(folder, json.loads((folder / "run.json").read_text(encoding="utf-8")))
+
+
+def _walk_timings(result) -> dict:
+    """The walk's clocks for run.json: its wall time, then the wait for its film's frames."""
+    return {"walk_s": result.wall_s, "simulated_s": result.sim_s,
+            "film_wait_s": result.film_wait_s}
 
 
 def result_info(result) -> dict:
