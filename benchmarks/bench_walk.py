@@ -76,8 +76,8 @@ def main() -> None:
                                        if k != "walk loop"))
         print(f"  real-time factor of the walk: {t['simulated_s'] / t['walk_s']:.1f}")
         print(f"  the film's process (locomotion.film, its start-up included): {film_cpu:.2f} s "
-              f"CPU; the walk waited {SPENT['walk loop'] - t['walk_s']:.2f} s for its frames "
-              "after the loop (in no split above)")
+              f"CPU; walk.gif waited {t['film_wait_s']:.2f} s for its frames once the other "
+              "files were written (film_wait_s)")
     phys = cfg.physics
     c0 = time.process_time()
     bare, steps = bare_walk(resolve_urdf(phys.urdf), t["simulated_s"], phys.time_step_s,

@@ -58,3 +58,22 @@ def test_a_crew_that_dies_is_one_error_and_closing_it_is_safe():
         crew.frames()
     crew.close()
     assert crew._proc.poll() is not None
+
+
+def test_a_pending_film_is_gathered_when_read_and_its_crew_ended_either_way():
+    """The walk hands its crew to a PendingFilm: the frames are waited for when first read
+    (walk.gif is written last), and a film dropped unread ends its crew too."""
+    from biped_cli.locomotion.film import PendingFilm
+
+    config = resolve(None, {"walk": {"robot": "thesis10"}})
+    with WalkWorld(config.physics, motors(config), True) as world:
+        crews = [FilmCrew(config, motors(config), True, None, False, FILM_VIEW) for _ in "ab"]
+        for crew in crews:
+            for k in range(2):
+                crew.shoot(0.1 * k, world.pose(), None)
+        read, unread = (PendingFilm(crew) for crew in crews)
+        assert read.wait_s == 0.0 and crews[0]._proc.poll() is None  # nothing waited yet
+        assert len(read) == 2 and [f[0] for f in read] == [0.0, 0.1] and read.wait_s > 0.0
+        assert crews[0]._proc.returncode == 0  # ended once it handed its frames over
+        unread.close()
+        assert crews[1]._proc.poll() is not None and unread.wait_s == 0.0

@@ -212,7 +212,7 @@ def run_walk(config: Config, req: WalkRequest, say=None, progress=None) -> WalkO
 
         result = walk(config, ref, xy, info["seen_ball_xy_m"][0], slip,
                       reference_bgr=load_reference(config.vision))
-        timings.update(_walk_timings(result))
+        timings["walk_s"], timings["simulated_s"] = result.wall_s, result.sim_s
         info.update(result_info(result), **metrics.summary(result, ref),
                     ticks_csv=TICK_CONVENTIONS)
     with atomic_dir(folder) as tmp:
@@ -221,7 +221,7 @@ def run_walk(config: Config, req: WalkRequest, say=None, progress=None) -> WalkO
         if result is not None:
             write_walk_outputs(tmp, result, label, xy, config.vision.ball_radius_m,
                                result.foot_m, w.tick_decimation, w.gif_fps, w.stop_band_m)
-        timings["outputs_s"] = time.perf_counter() - t0
+        timings.update(_output_timings(result, t0))
         write_metadata(tmp, config, req.command, {
             "started": started, "finished": now(), **info,
             "timings_s": timings,
@@ -229,10 +229,12 @@ def run_walk(config: Config, req: WalkRequest, say=None, progress=None) -> WalkO
     return WalkOutcome(folder, json.loads((folder / "run.json").read_text(encoding="utf-8")))
 
 
-def _walk_timings(result) -> dict:
-    """The walk's clocks for run.json: its wall time, then the wait for its film's frames."""
-    return {"walk_s": result.wall_s, "simulated_s": result.sim_s,
-            "film_wait_s": result.film_wait_s}
+def _output_timings(result, t0: float) -> dict:
+    """The outputs' wall time since ``t0``, apart from how long writing walk.gif waited for
+    the film's process to finish drawing (``film_wait_s``; the other files were written
+    meanwhile)."""
+    wait = getattr(result.film, "wait_s", 0.0) if result is not None else 0.0
+    return {"film_wait_s": wait, "outputs_s": time.perf_counter() - t0 - wait}
 
 
 def result_info(result) -> dict:

@@ -5,7 +5,8 @@ other core can. At each film time the walk sends where every body is (``WalkWorl
 where the torso camera looks; the crew's own world, built from the same config, is set to
 that pose and draws the side view, and its own camera scene the live panel, exactly as the
 walk's world and eyes would (the same bytes: ``tests/test_film.py``). The frames come back
-when the walk asks for them, at its end.
+when they are first read (``PendingFilm``): the walk writes its other files meanwhile, and
+walk.gif last.
 
 The crew is ``python -m biped_cli.locomotion.film`` with two pipes (its standard streams
 carry PyBullet's chatter): the walk's requests in, pickled, and the frames out. It ends when
@@ -20,6 +21,9 @@ import pickle
 import subprocess
 import sys
 import tempfile
+import time
+import weakref
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -90,6 +94,36 @@ class FilmCrew:
             self._proc.kill()
             self._proc.wait()
         self._log.close()
+
+
+class PendingFilm(Sequence):
+    """A walk's film while its crew may still be drawing: the frames are gathered when first
+    read, and the crew is then ended (or when this is dropped unread); ``wait_s`` is how long
+    that read waited for the crew."""
+
+    def __init__(self, crew: FilmCrew) -> None:
+        self._crew, self._frames, self.wait_s = crew, None, 0.0
+        self._end = weakref.finalize(self, crew.close)
+
+    def _gathered(self) -> list[Frame]:
+        if self._frames is None:
+            t0 = time.perf_counter()
+            try:
+                self._frames = self._crew.frames()
+            finally:
+                self._end()
+            self.wait_s = time.perf_counter() - t0
+        return self._frames
+
+    def __getitem__(self, index):
+        return self._gathered()[index]
+
+    def __len__(self) -> int:
+        return len(self._gathered())
+
+    def close(self) -> None:
+        """End the crew now, unread frames and all."""
+        self._end()
 
 
 def _crew(inp, out) -> None:

@@ -5,6 +5,7 @@ Workbooks, CSV and plots are rendered from these afterwards (``outputs.walk``).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -59,9 +60,8 @@ class WalkResult:
     wall_s: float
     foot_m: tuple[float, float] = (0.15, 0.09)  # sole ahead of / behind the ankle (m)
     looks: list = field(default_factory=list)  # re-localizations: t, expected, found, x
-    film: list = field(default_factory=list)  # (t_s, side view RGB, last torso view RGB)
+    film: Sequence = field(default_factory=list)  # (t_s, side view RGB, last torso view RGB)
     kick: dict | None = None  # the kick after a reached stop (locomotion.kick), if asked
-    film_wait_s: float = 0.0  # wall time waiting for the film's process after the walk
 
     @property
     def falls(self) -> int:

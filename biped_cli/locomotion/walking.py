@@ -20,7 +20,7 @@ import numpy as np
 from biped_cli.config import Config
 from biped_cli.locomotion.curves import Reference
 from biped_cli.locomotion.eyes import Eyes, hip_estimate
-from biped_cli.locomotion.film import FilmCrew
+from biped_cli.locomotion.film import FilmCrew, PendingFilm
 from biped_cli.locomotion.kick import kick
 from biped_cli.locomotion.protocol import Outcome
 from biped_cli.locomotion.records import WalkResult
@@ -72,11 +72,13 @@ class Watch:
                 camera = (ball, tuple(eye), tuple(np.add(eye, fwd)), tuple(up))
             self.crew.shoot(t, self.world.pose(), camera)
 
-    def developed(self) -> None:
-        """Gather the film's frames into ``film`` (the list the result holds): once, at the
-        walk's end."""
-        if self.crew is not None:
-            self.film.extend(self.crew.frames())
+    def developed(self) -> list | PendingFilm:
+        """The film, once, at the walk's end: the crew's frames still being drawn (the crew is
+        the returned film's to end), or the empty list of a walk without one."""
+        if self.crew is None:
+            return self.film
+        film, self.crew = PendingFilm(self.crew), None
+        return film
 
     def _look(self, t: float) -> None:
         ctl, gap = self.task.ctl, self.cfg.aim_gap_m
@@ -138,13 +140,11 @@ def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
             result = task.score(watch.lost, looks, watch.film, t0)
             if cfg.kick and result.outcome is Outcome.REACHED:
                 kicked = kick(task, cfg, watch.after_tick)
-            t_film = time.perf_counter()
-            watch.developed()
-            film_wait = time.perf_counter() - t_film  # not the walk's: the film's process
+            film = watch.developed()  # read (and waited for) when walk.gif is written
         finally:
             watch.close()
         if kicked is not None:  # the ticks and the clocks run on through the kick
             result = dataclasses.replace(
-                result, kick=kicked, sim_s=world.sim_time_s,
-                wall_s=t_film - t0, ticks=task.ticks())
-    return dataclasses.replace(result, film_wait_s=film_wait)
+                result, kick=kicked, sim_s=world.sim_time_s, wall_s=time.perf_counter() - t0,
+                ticks=task.ticks())
+    return dataclasses.replace(result, film=film)

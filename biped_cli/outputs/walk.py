@@ -121,10 +121,12 @@ def ending(result: WalkResult, stop_band_m=None) -> str:
 def write_walk_outputs(folder: Path, result: WalkResult, label: dict, ball_xy, radius_m: float,
                        foot_m: tuple[float, float], every: int, fps: float = 5.0,
                        stop_band_m: tuple[float, float] | None = None) -> None:
-    """All of a walk's files into ``folder`` (matplotlib is imported here, for the plots)."""
-    write_film(folder / WALK_GIF, result.film, label, fps, ending(result, stop_band_m))
+    """All of a walk's files into ``folder`` (matplotlib is imported here, for the plots);
+    walk.gif last, so a film still being drawn (``locomotion.film.PendingFilm``) is waited
+    for only once the rest is written."""
     write_workbook(folder / WALK_XLSX, result, label, ball_xy, stop_band_m)
     write_ticks(folder / TICKS_CSV, result, label, every)
     plot_progress(folder / PLOTS[0], result, label, stop_band_m)
     plot_joints(folder / PLOTS[1], result, label)
     plot_footprints(folder / PLOTS[2], result, label, ball_xy, radius_m, foot_m)
+    write_film(folder / WALK_GIF, result.film, label, fps, ending(result, stop_band_m))
