@@ -130,6 +130,19 @@ def work_map(frame_bgr: np.ndarray, f: float, centre_px, radius_px: float, insid
                             None if inside_px is None else np.asarray(inside_px) / f)
 
 
+def mapped(frame_bgr: np.ndarray, f: float, centre_px, radius_px: float, inside_px=None,
+           got=None):
+    """``work_map`` (or the caller's ``got`` of it) with the map's origin and the work px →
+    map px conversion: (prob, map px per frame px, origin, to_map), or None where the map
+    cannot be learnt."""
+    if got is None:
+        got = work_map(frame_bgr, f, centre_px, radius_px, inside_px)
+    if got is None or got is False:
+        return None
+    prob, s, (x0, y0) = got
+    return prob, s, (x0, y0), lambda p: (np.asarray(p, np.float64) / f - (x0, y0)) * s
+
+
 def refine_on_colour(frame_bgr: np.ndarray, f: float, centre_px, radius_px: float,
                      search: float, radius_range, inside_px=None, disc_fallback: bool = False,
                      got=None):
@@ -143,12 +156,10 @@ def refine_on_colour(frame_bgr: np.ndarray, f: float, centre_px, radius_px: floa
     radius_px and inside_px (the matched points) are in work pixels, as is the answer. got:
     ``work_map`` of these, when the caller has it already.
     """
+    got = mapped(frame_bgr, f, centre_px, radius_px, inside_px, got)
     if got is None:
-        got = work_map(frame_bgr, f, centre_px, radius_px, inside_px)
-    if got is False or got is None:
         return None
-    prob, s, (x0, y0) = got
-    to_crop = lambda p: (np.asarray(p, np.float64) / f - (x0, y0)) * s  # noqa: E731
+    prob, s, (x0, y0), to_crop = got
     inside = None if inside_px is None else to_crop(inside_px)
     c0, r0 = to_crop(centre_px), radius_px / f * s
     refined = refine_centre(prob, c0, r0, search, None, radius_range=radius_range,

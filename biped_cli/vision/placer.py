@@ -23,7 +23,7 @@ import cv2
 import numpy as np
 
 from biped_cli.assets import asset_path
-from biped_cli.vision.ballmask import work_map
+from biped_cli.vision.ballmask import mapped
 
 PLACER_FILE = "ball_placer.npz"
 _ANGLES = np.linspace(0.0, 2.0 * np.pi, 48, endpoint=False).astype(np.float32)
@@ -177,12 +177,10 @@ def circle_maps(frame_bgr: np.ndarray, f: float, centre, radius: float, inside, 
     """The probability map about a fitted ball (work px in, as ``ballmask``) and its
     features' maps: (maps, to_map, from_map, map px per work px), or None where the map
     cannot be learnt. got: ``ballmask.work_map`` of these, when the caller has it."""
+    got = mapped(frame_bgr, f, centre, radius, inside, got)
     if got is None:
-        got = work_map(frame_bgr, f, centre, radius, inside)
-    if got is None or got is False:
         return None
-    prob, s, (x0, y0) = got
-    to_map = lambda p: (np.asarray(p, np.float64) / f - (x0, y0)) * s  # noqa: E731
+    prob, s, (x0, y0), to_map = got
     from_map = lambda p: (np.asarray(p, np.float64) / s + (x0, y0)) * f  # noqa: E731
     return maps(frame_bgr, prob, s, (x0, y0)), to_map, from_map, s / f
 
