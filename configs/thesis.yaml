@@ -99,6 +99,8 @@ vision:
   region_retry_px: [80.0]  # when a region does not verify at region_target_px, it is described again at each of these widths (px): a small blurred ball upscaled less keeps corners; empty: no retry [measured, docs/vision.md]
   region_retry_min_ncc: 0.65  # least correlation a region described again at a region_retry_px width must reach (its fewer pixels let chance patterns correlate more) [measured]
   region_retry_min_inliers: 8  # fewest inliers a region described again at a region_retry_px width must have [measured]
+  deblur_lengths_px: [3.0, 5.0, 7.0, 9.0]  # when a small region verifies no other way, it is searched again with a motion blur of each of these lengths (px, along the region's smoothest direction) undone; empty: never [measured, docs/vision.md]
+  deblur_nsr: 0.02  # noise-to-signal ratio of the Wiener filter that undoes the blur [measured]
   work_max_px: 640  # detection works on the frame scaled down so its longer side is at most this (px); results are in the frame's own pixels, and the time per frame is bounded whatever the photo's size [measured]
   search_scales: [0.5, 2.0]  # when the work-size frame yields no ball, it is searched again scaled by each of these (vote candidates only): 0.5 finds large balls on fine texture, 2 small and blurred ones [measured, docs/vision.md]
   frame_points: 1000  # strongest points of the whole (work-size) frame whose matches vote for ball centres and sizes [measured]

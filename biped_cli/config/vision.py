@@ -97,6 +97,14 @@ class VisionConfig:
                                      "chance patterns correlate more)", "measured")
     region_retry_min_inliers: int = _f(8, "fewest inliers a region described again at a "
                                        "region_retry_px width must have", "measured")
+    deblur_lengths_px: tuple[float, ...] = ranged((3.0, 5.0, 7.0, 9.0), "when a small region "
+                                                  "verifies no other way, it is searched again "
+                                                  "with a motion blur of each of these lengths "
+                                                  "(px, along the region's smoothest direction) "
+                                                  "undone; empty: never",
+                                                  "measured, docs/vision.md", lo=1.0, hi=64.0)
+    deblur_nsr: float = ranged(0.02, "noise-to-signal ratio of the Wiener filter that undoes "
+                               "the blur", "measured", lo=1e-4, hi=1.0)
     work_max_px: int = _f(640, "detection works on the frame scaled down so its longer side is "
                           "at most this (px); results are in the frame's own pixels, and the "
                           "time per frame is bounded whatever the photo's size", "measured")

@@ -18,7 +18,8 @@ a robust affine fit, the reference outline mapped into the scene — runs here a
    way (small far balls that the whole frame's points miss), and then the frame at the other
    ``search_scales``. A small blob whose region verifies on the reference's own points at a
    trusted correlation is taken before the synthesised views are matched at all (the quick
-   look, as for the first vote peak).
+   look, as for the first vote peak). Last, each small region searched is searched again with
+   a motion blur undone (``biped_cli.vision.deblur``).
 5. The centre is refined on the ball's outline — on a colour model of the ball against its
    ground (``biped_cli.vision.ballmask``), else on grey-level edges
    (``biped_cli.vision.silhouette``) — since the reference shows one side of the ball and the
@@ -153,7 +154,7 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
             if found is not None and found["ncc"] >= cfg.trusted_ncc:
                 return found, box, "contrast blob, region described afresh"
     pairs = np.concatenate([pairs, match(ref, desc, cfg, "synthesised")])
-    tried = []
+    tried, searched = [], []
     for cand in vote_candidates(ref, pts, pairs, gray.shape, cfg):
         r = cand.radius_px
         box = _clip(cand.box, w, h)
@@ -168,6 +169,7 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
             if found is not None:
                 return found, box, "vote peak, region described afresh"
             tried.append(cand)
+            searched.append(box)
     for box in _region_candidates(gray, cfg, blob_boxes) if blobs else ():
         x, y, bw, bh = box
         centre = np.array([x + bw / 2.0, y + bh / 2.0])
@@ -178,6 +180,16 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
         found = search_region(ref, region_det, gray, box, cfg)
         if found is not None:
             return found, box, "contrast blob, region described afresh"
+        searched.append(box)
+    return _deblurred(ref, region_det, gray, cfg, searched)
+
+
+def _deblurred(ref: Reference, det, gray: np.ndarray, cfg: VisionConfig, boxes):
+    """Last, every small region searched, with a motion blur undone (a blurred ball)."""
+    for box in boxes if cfg.deblur_lengths_px else ():
+        found = search_region(ref, det, gray, box, cfg, deblur=True)
+        if found is not None:
+            return found, box, "region deblurred"
     return None
 
 

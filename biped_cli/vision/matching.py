@@ -15,6 +15,7 @@ import cv2
 import numpy as np
 
 from biped_cli.config.vision import VisionConfig
+from biped_cli.vision.deblur import deblurred_regions
 from biped_cli.vision.detectors import descriptor_scale, features, norm
 from biped_cli.vision.msac import fit_transform
 from biped_cli.vision.reference import Reference
@@ -116,7 +117,7 @@ def _verify_view(ref, pts, pairs, gray, cfg: VisionConfig, size_range, view: int
 
 
 def search_region(ref: Reference, det, gray: np.ndarray, box, cfg: VisionConfig,
-                  own_only: bool = False) -> dict | None:
+                  own_only: bool = False, deblur: bool = False) -> dict | None:
     """Describe one region (x, y, w, h) afresh, resized so a ball filling it is
     ``region_target_px`` wide, and verify; the result in frame pixels, or None.
 
@@ -128,16 +129,34 @@ def search_region(ref: Reference, det, gray: np.ndarray, box, cfg: VisionConfig,
     and ORB finds no corners on it; less upscaled, its panels stay sharp enough. A smaller
     region has fewer pixels to correlate, so a retry must correlate at least
     ``region_retry_min_ncc`` with ``region_retry_min_inliers`` inliers (chance patterns
-    reach ``min_ncc`` more easily there)."""
+    reach ``min_ncc`` more easily there).
+
+    ``deblur``: search only the region with a motion blur undone (``biped_cli.vision.deblur``),
+    the last resort for a small region that verified no other way."""
+    strict = replace(cfg, min_ncc=max(cfg.min_ncc, cfg.region_retry_min_ncc),
+                     min_inliers=max(cfg.min_inliers, cfg.region_retry_min_inliers))
+    if deblur:
+        return _search_deblurred(ref, det, gray, box, strict)
     found = _search_region_at(ref, det, gray, box, cfg, cfg.region_target_px, own_only)
-    if found is None and cfg.region_retry_px and not own_only:
-        strict = replace(cfg, min_ncc=max(cfg.min_ncc, cfg.region_retry_min_ncc),
-                         min_inliers=max(cfg.min_inliers, cfg.region_retry_min_inliers))
-        for target in cfg.region_retry_px:
-            found = _search_region_at(ref, det, gray, box, strict, target)
+    if found is not None or own_only:
+        return found
+    for target in cfg.region_retry_px:
+        found = _search_region_at(ref, det, gray, box, strict, target)
+        if found is not None:
+            return found
+    return None
+
+
+def _search_deblurred(ref: Reference, det, gray: np.ndarray, box, strict: VisionConfig):
+    """The region with each blur length of ``deblur_lengths_px`` undone, searched at every
+    width and verified as strictly as a retry (the filter's ringing adds edges that chance
+    matches can use); the first that verifies, or None."""
+    for sharp in deblurred_regions(gray, box, strict.deblur_lengths_px, strict.deblur_nsr):
+        for target in (strict.region_target_px, *strict.region_retry_px):
+            found = _search_region_at(ref, det, sharp, box, strict, target)
             if found is not None:
-                break
-    return found
+                return found
+    return None
 
 
 def _search_region_at(ref: Reference, det, gray: np.ndarray, box, cfg: VisionConfig,
