@@ -2,7 +2,8 @@
 
 ``features.detect(reference, scene, cfg)`` is the entry point; ``detectors`` builds feature
 detectors from the table in ``biped_cli.config.vision``; ``reference``, ``candidates``,
-``matching``, ``msac``, ``silhouette``, ``ballmask`` and ``placer`` are its steps;
+``matching``, ``deblur``, ``msac``, ``silhouette``, ``ballmask`` and ``placer`` are its
+steps;
 ``localization`` maps pixels to the world; ``drawing`` renders the thesis figures from a
 ``Detection``. Modules here import only
 numpy, OpenCV and ``biped_cli.config``, ``errors``, ``atomic`` and ``assets``
