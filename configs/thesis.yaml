@@ -137,6 +137,7 @@ vision:
   camera_pitch_deg: 42.0  # default camera pitch below horizontal (deg): sees the ground from 0.5 m to beyond 2.5 m [our choice]
   near_m: 0.05  # renderer near clipping plane (m) [our choice]
   far_m: 20.0  # renderer far clipping plane (m) [our choice]
+  paint_ground: true  # draw the rendered ground plane from its texture in closed form (sim/ground.py: TinyRenderer's pixels at all but ~0.1 %, about 5x sooner a frame); false: PyBullet's renderer draws it [measured, tests/test_ground.py]
   reference_px: 240  # side of the generated reference image (px) [our choice]
   scenario_grid_m: 0.25  # ball positions are rounded to this grid to name the lookup-store scenario [thesis 9.3.1 (scenario = position)]
 walk:

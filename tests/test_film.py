@@ -21,8 +21,11 @@ def test_the_crews_frames_are_the_walks_own_pixels():
     w, h = config.walk.gif_size_px
     here, theirs = [], None
     with WalkWorld(config.physics, motors(config), True) as world, \
+            WalkWorld(config.physics, motors(config), True) as drawn, \
             SceneRenderer(config.vision) as camera:
-        world.add_ball(*BALL, config.vision.ball_radius_m, config.walk.ball_mass_kg)
+        for wld in (world, drawn):
+            wld.add_ball(*BALL, config.vision.ball_radius_m, config.walk.ball_mass_kg)
+        drawn.paint_ground()  # a world that only draws, as the crew's (vision.paint_ground)
         crew = FilmCrew(config, motors(config), True, BALL, True, FILM_VIEW)
         try:
             names = world.joint_names
@@ -33,7 +36,8 @@ def test_the_crews_frames_are_the_walks_own_pixels():
                 ball = tuple(float(v) for v in world.ball_position()[:2])
                 cam = (ball, tuple(eye), tuple(np.add(eye, fwd)), tuple(up))
                 crew.shoot(world.sim_time_s, world.pose(), cam)
-                side = world.render_side(w, h, **FILM_VIEW)
+                drawn.set_pose(world.pose())
+                side = drawn.render_side(w, h, **FILM_VIEW)
                 live = camera.render(cam[0], eye=cam[1], target=cam[2], up=cam[3],
                                      width=w, height=h).rgb
                 here.append((world.sim_time_s, side, live))

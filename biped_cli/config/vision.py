@@ -199,6 +199,10 @@ class VisionConfig:
                                  "ground from 0.5 m to beyond 2.5 m", "our choice")
     near_m: float = _f(0.05, "renderer near clipping plane (m)", "our choice")
     far_m: float = _f(20.0, "renderer far clipping plane (m)", "our choice")
+    paint_ground: bool = _f(True, "draw the rendered ground plane from its texture in closed "
+                            "form (sim/ground.py: TinyRenderer's pixels at all but ~0.1 %, "
+                            "about 5x sooner a frame); false: PyBullet's renderer draws it",
+                            "measured, tests/test_ground.py")
     reference_px: int = _f(240, "side of the generated reference image (px)", "our choice")
     scenario_grid_m: float = _f(0.25, "ball positions are rounded to this grid to name the "
                                 "lookup-store scenario", "thesis 9.3.1 (scenario = position)")

@@ -138,6 +138,8 @@ def _crew(inp, out) -> None:
         if ball_xy is not None:
             world.add_ball(float(ball_xy[0]), float(ball_xy[1]), config.vision.ball_radius_m,
                            config.walk.ball_mass_kg)
+        if config.vision.paint_ground:
+            world.paint_ground()  # this world only draws
         with SceneRenderer(config.vision) if live else contextlib.nullcontext() as camera:
             while (ask := pickle.load(inp)) is not None:
                 t, pose, cam = ask

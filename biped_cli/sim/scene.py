@@ -5,13 +5,15 @@ another is given): the link's +x axis is the optical axis, its +z axis is image-
 robot is placed so its lowest point touches the ground. ``VisionConfig`` documents a default
 pose (``camera_height_m`` high, ``camera_forward_m`` ahead of the robot origin, looking along
 +x, pitched ``camera_pitch_deg`` down) for photos of a known camera. The robot itself is not
-drawn: its legs would only occlude
-the lower edge of the view.
+drawn: its legs would only occlude the lower edge of the view. The ground is painted in closed
+form by ``sim.ground`` (``vision.paint_ground``), the same pixels as the renderer's.
 
 Ball orientation: a pentagon faces the camera and ``rotation_deg`` turns the ball about the
 line of sight, i.e. an in-plane rotation of its image (thesis 5.2: SURF is in-plane
 rotation invariant).
 """
+
+# size: the camera scene's one renderer and the camera geometry it draws with
 
 from __future__ import annotations
 
@@ -23,6 +25,7 @@ import numpy as np
 
 from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError, ModelError
+from biped_cli.sim import ground as painted_ground
 from biped_cli.sim import scene_assets
 from biped_cli.sim.client import connect, pybullet
 from biped_cli.sim.model import resolve_urdf
@@ -178,6 +181,7 @@ class SceneRenderer:
         self.ground = c.createMultiBody(0, -1, ground_vis, (0, 0, 0))
         c.changeVisualShape(self.ground, -1, rgbaColor=(1, 1, 1, 1),
                             textureUniqueId=c.loadTexture(str(paths[scene_assets.GROUND_TEXTURE])))
+        self.painted = painted_ground.scene_ground() if cfg.paint_ground else None
         r = cfg.ball_radius_m
         ball_vis = c.createVisualShape(pybullet.GEOM_MESH, meshScale=(r, r, r),
                                        fileName=str(paths[scene_assets.BALL_MESH]))
@@ -233,8 +237,9 @@ class SceneRenderer:
             cam = CameraPose(tuple(eye), tuple(np.subtract(target, eye)), tuple(up), "custom")
         elif ball_xy is not None:
             self.check_in_view(ball_xy)
-        c.resetBasePositionAndOrientation(self.ground, (0, 0, 0 if ground else -1000.0),
-                                          (0, 0, 0, 1))
+        paint = ground and self.painted is not None  # then the renderer draws the rest
+        drawn = ground and not paint
+        c.resetBasePositionAndOrientation(self.ground, (0, 0, 0 if drawn else -1e3), (0, 0, 0, 1))
         for body, pos in self.distractors:
             c.resetBasePositionAndOrientation(body, pos if distractors else (0, 0, -20.0),
                                               (0, 0, 0, 1))
@@ -253,10 +258,12 @@ class SceneRenderer:
             renderer=pybullet.ER_TINY_RENDERER, lightDirection=list(light[0]), shadow=0,
             lightAmbientCoeff=light[1], lightDiffuseCoeff=light[2],
             lightSpecularCoeff=light[3])
-        rgba = np.asarray(rgba, np.uint8).reshape(h, w, 4)
-        seg = np.asarray(seg, np.int32).reshape(h, w)
-        return RenderedScene(rgb=rgba[..., :3].copy(), depth=np.asarray(depth, np.float32)
-                             .reshape(h, w), segmentation=seg, ball_mask=(seg == self.ball),
+        rgb = np.asarray(rgba, np.uint8).reshape(h, w, 4)[..., :3].copy()
+        seg = np.array(seg, np.int32).reshape(h, w)
+        depth = np.array(depth, np.float32).reshape(h, w)
+        if paint:
+            painted_ground.underlay(self.painted, light, view, proj, rgb, depth, seg, self.ground)
+        return RenderedScene(rgb=rgb, depth=depth, segmentation=seg, ball_mask=(seg == self.ball),
                              view=view, projection=proj, camera=cam,
                              ball_xy=None if ball_xy is None else (float(ball_xy[0]),
                                                                    float(ball_xy[1])),

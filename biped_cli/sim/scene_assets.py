@@ -22,6 +22,7 @@ DATA_DIR = assets.DATA_DIR
 BALL_TEXTURE = "ball_texture.png"
 BALL_MESH = "ball_uv_sphere.obj"
 GROUND_TEXTURE = "ground_texture.png"
+GROUND_HALF_M, GROUND_TILE_M = 15.0, 2.0  # the camera scene's ground square and texture tile
 GROUND_MESH = "ground_plane.obj"
 
 _PHI = (1.0 + 5.0**0.5) / 2.0
@@ -118,7 +119,7 @@ def ground_texture(size: int = 512, seed: int = 7) -> np.ndarray:
     return np.clip(img, 0, 255).astype(np.uint8)
 
 
-def ground_obj(half_size_m: float = 15.0, tile_m: float = 2.0) -> str:
+def ground_obj(half_size_m: float = GROUND_HALF_M, tile_m: float = GROUND_TILE_M) -> str:
     """OBJ text of a square ground plane at z = 0 with the texture repeated every tile_m."""
     s, t = half_size_m, 2.0 * half_size_m / tile_m
     return (

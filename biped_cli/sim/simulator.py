@@ -304,6 +304,8 @@ class Simulator:
         m = np.array(self._p.getMatrixFromQuaternion(state[5])).reshape(3, 3)
         return np.array(state[4]), m[:, 0], m[:, 2]
 
+    _painted = None  # the ground drawn in closed form (sim.ground), in a world that only draws
+
     def render_side(self, width: int, height: int, distance_m: float = 2.6,
                     ahead_m: float = 0.4, azimuth_deg: float = 0.0) -> np.ndarray:
         """An RGB frame (H, W, 3) of the robot from its right side, looking at a point
@@ -316,10 +318,24 @@ class Simulator:
         eye = [target[0] + distance_m * math.sin(a), -distance_m * math.cos(a), 0.75]
         view = p.computeViewMatrix(eye, target, [0, 0, 1])
         proj = p.computeProjectionMatrixFOV(50.0, width / height, 0.05, 20.0)
-        rgba = p.getCameraImage(width, height, viewMatrix=view, projectionMatrix=proj,
-                                renderer=p.ER_TINY_RENDERER, shadow=0,
-                                flags=p.ER_NO_SEGMENTATION_MASK)[2]  # the same RGB, ~10 % sooner
-        return np.asarray(rgba, np.uint8).reshape(height, width, 4)[..., :3].copy()
+        if self._painted is None:
+            rgba = p.getCameraImage(width, height, viewMatrix=view, projectionMatrix=proj,
+                                    renderer=p.ER_TINY_RENDERER, shadow=0,
+                                    flags=p.ER_NO_SEGMENTATION_MASK)[2]  # same RGB, ~10 % sooner
+            return np.asarray(rgba, np.uint8).reshape(height, width, 4)[..., :3].copy()
+        from biped_cli.sim import ground  # the plane drawn in closed form (paint_ground)
+
+        p.resetBasePositionAndOrientation(self._plane, (0, 0, -1000.0), (0, 0, 0, 1))
+        _, _, rgba, depth, seg = p.getCameraImage(
+            width, height, viewMatrix=view, projectionMatrix=proj, renderer=p.ER_TINY_RENDERER,
+            shadow=0)
+        p.resetBasePositionAndOrientation(self._plane, (0, 0, 0), (0, 0, 0, 1))
+        rgb = np.asarray(rgba, np.uint8).reshape(height, width, 4)[..., :3].copy()
+        column = (np.asarray(m, float).reshape(4, 4).T for m in (view, proj))
+        ground.underlay(self._painted, ground.DEFAULT_LIGHT, *column, rgb,
+                        np.array(depth, np.float32).reshape(height, width),
+                        np.array(seg, np.int32).reshape(height, width), self._plane)
+        return rgb
 
     def close(self) -> None:
         """Disconnect the client; the simulator is unusable afterwards."""

@@ -154,6 +154,18 @@ class WalkWorld(Simulator):
         texture = self._p.loadTexture(str(grass))
         self._p.changeVisualShape(self._plane, -1, rgbaColor=(1, 1, 1, 1),
                                   textureUniqueId=texture)
+        self._grass = grass
+
+    def paint_ground(self) -> None:
+        """From now on the side view draws the grass in closed form (``sim.ground``; the
+        renderer draws the rest): for a world that only draws (the film's), since each view
+        moves the plane away and back. A plane without the grass is left to the renderer."""
+        grass = getattr(self, "_grass", None)
+        if grass is not None:
+            from biped_cli.sim import ground
+
+            # pybullet_data's plane.urdf: plane100.obj, 100 m each way, one texture tile per 2 m
+            self._painted = ground.load_ground(grass, 100.0, 2.0)
 
     def drive(self, angles_rad: dict[str, float], rates_rad_s: dict[str, float] | None = None):
         """Position control towards ``angles_rad`` with velocity feed-forward, within the
