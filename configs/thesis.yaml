@@ -184,7 +184,6 @@ walk:
   look_window_radii: 6.0  # a look with a ball estimate renders and searches only a square window of its frame around the ball's predicted pixel, this many predicted ball radii across plus the margin, and the whole frame if the window finds nothing (0: always the whole frame) [our choice (measured: README, How long a walk takes)]
   look_window_margin_px: 24  # px the window adds on each side for the error of the robot's own camera pose estimate [our choice (measured: README, How long a walk takes)]
   look_window_px: [64, 320]  # the window's side (px) at least and at most [our choice (measured: README, How long a walk takes)]
-  look_in_background: true  # the guided walk searches each look's frame on a thread of its own while it steps on, and takes the aim at the next landing, where the aim is first read (the same walk as searching at once; false: searched at once) [our choice, tests/test_walk_looks.py]
   lost_after_misses: 2  # the ball is lost after this many touchdowns in a row at which it should be in view but is not found [our choice (measured, docs/walk.md)]
   kick: false  # after a reached stop, step the trailing leg through into the ball and report how far it rolled (locomotion.kick) [thesis 8.1: kick if possible]
   kick_through_m: 0.08  # the kicking toe aims this far past the ball's seen near surface (m) [our choice (measured, docs/walk.md)]

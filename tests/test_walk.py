@@ -135,12 +135,12 @@ class _BlindEyes:
     def __init__(self):
         self.looks = []
 
-    def look_later(self, t, hip_x, hip_z, pitch, guess):
+    def look(self, t, hip_x, hip_z, pitch, guess):
         from biped_cli.locomotion.eyes import Look
 
         look = Look(t, True, False, None, np.zeros((2, 2, 3), np.uint8))
         self.looks.append(look)
-        return lambda: look
+        return look
 
     def close(self):
         pass
@@ -162,7 +162,6 @@ def test_a_ball_missed_twice_in_view_is_lost_and_the_robot_stops(config):
     ctl = SimpleNamespace(stage="walk", target=1.5, odo=SimpleNamespace(
         ankle={"left": 0.3, "right": 0.1}, toe_x=0.45))
     ctl.aim = lambda x: setattr(ctl, "target", x)
-    ctl.aim_later = lambda settle: settle()  # the answer at once (look_in_background: later)
     task = SimpleNamespace(world=world, ctl=ctl, strides=[StrideRecord(0, "left", 0.0)])
     # no film: its frames are drawn by a process of their own, from a real world
     config = dataclasses.replace(config, walk=dataclasses.replace(config.walk, gif_fps=0.0))

@@ -115,27 +115,3 @@ def test_a_windowed_look_finds_the_ball_where_the_whole_frame_does(config):
 def test_a_window_bounds_the_wrong_way_round_are_refused():
     problems = dataclasses.replace(WalkConfig(), look_window_px=(300, 100)).validate()
     assert any("walk.look_window_px" in p for p in problems)
-
-
-def test_a_look_searched_in_the_background_walks_the_same_walk(tmp_path):
-    """``walk.look_in_background``: the aim is first read at the next landing, so taking a
-    look's answer there (searched on the camera's thread meanwhile) gives the same walk."""
-    from biped_cli.config import resolve
-    from biped_cli.experiments.walk import reference
-    from biped_cli.locomotion.walking import walk
-
-    results = []
-    for background in (True, False):
-        config = resolve(None, {"run": {"backend": "grid"}, "walk": {
-            "robot": "thesis10", "gif_fps": 0.0, "look_in_background": background}})
-        ref, slip, _ = reference(config, tmp_path / "lookup.sqlite")
-        results.append(walk(config, ref, (1.2, 0.0), 1.25, slip,
-                            reference_bgr=load_reference(config.vision)))
-    a, b = results
-    assert a.outcome == b.outcome == "reached" and a.stop_gap_m == b.stop_gap_m
-    assert len(a.looks) == len(b.looks) >= 3 and sum(k["found"] for k in a.looks) >= 2
-    assert a.looks == b.looks
-    assert [(s.ball_found, s.est_distance_m) for s in a.strides] == \
-        [(s.ball_found, s.est_distance_m) for s in b.strides]
-    assert a.ticks.keys() == b.ticks.keys()
-    assert [k for k in a.ticks if not np.array_equal(a.ticks[k], b.ticks[k], equal_nan=True)] == []

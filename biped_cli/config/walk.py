@@ -160,11 +160,6 @@ class WalkConfig:
                                     hi=MAX_IMAGE_PX)
     look_window_px: tuple[int, int] = _f((64, 320), "the window's side (px) at least and at "
                                          "most", WINDOW_SOURCE, lo=16, hi=MAX_IMAGE_PX)
-    look_in_background: bool = _f(True, "the guided walk searches each look's frame on a "
-                                  "thread of its own while it steps on, and takes the aim at "
-                                  "the next landing, where the aim is first read (the same "
-                                  "walk as searching at once; false: searched at once)",
-                                  "our choice, tests/test_walk_looks.py")
     lost_after_misses: int = _f(2, "the ball is lost after this many touchdowns in a row at "
                                 "which it should be in view but is not found", lo=1, hi=1000)
     kick: bool = _f(False, "after a reached stop, step the trailing leg through into the ball "

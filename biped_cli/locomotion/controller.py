@@ -69,8 +69,7 @@ class WalkController:
         self.ref, self.cfg, self.geo = ref, cfg, geometry
         self.T, self.dt = ref.period_s, dt_s
         self.should_stop = should_stop
-        self._target: float | None = None  # leading-toe x (m) the stop aims for (``aim``)
-        self._in_flight: Callable[[], None] | None = None  # a look still searched (aim_later)
+        self.target: float | None = None  # leading-toe x (m) the stop aims for (``aim``)
         self.contact = {s: ContactFilter(cfg.touchdown_force_n, cfg.touchdown_ticks) for s in SIDES}
         capped = cfg.odo_slip_capped_m.of(cfg.trajectory)
         self.odo = Odometry(slip_m, geometry.ankle_to_toe_m, capped_slip_m=capped)
@@ -87,26 +86,7 @@ class WalkController:
     # ---------------------------------------------------------------- the protocol
     def aim(self, toe_x_m: float | None) -> None:
         """Where the leading toe should stop (odometry frame, m); None: never stop."""
-        self._target = toe_x_m
-
-    def aim_later(self, settle: Callable[[], None]) -> None:
-        """A look is still being searched: ``settle`` waits for it and aims. The aim is read
-        only at a landing (and by the kick's plan), so settling at the next read of
-        ``target`` decides exactly what aiming at once would have."""
-        self.settle()
-        self._in_flight = settle
-
-    def settle(self) -> None:
-        """Wait for the look in flight, if any, and take its aim."""
-        settle, self._in_flight = self._in_flight, None
-        if settle is not None:
-            settle()
-
-    @property
-    def target(self) -> float | None:
-        """Where the leading toe should stop (odometry frame, m), the latest look's aim."""
-        self.settle()
-        return self._target
+        self.target = toe_x_m
 
     @property
     def done(self) -> bool:

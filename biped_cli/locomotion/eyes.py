@@ -17,8 +17,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,17 +77,6 @@ class Sighting:
     window: tuple[int, int, int, int] | None = None
 
 
-@dataclass(frozen=True)
-class Shot:
-    """A look's rendered frame (the window's, with ``window``) before it is searched."""
-
-    cfg: object  # the frame's VisionConfig
-    ball_xy: tuple[float, float] | None
-    pose: dict  # the renderer's eye, target and up
-    window: tuple[int, int, int, int] | None
-    frame: object  # sim.scene.RenderedScene
-
-
 class LiveCamera:
     """The live torso camera's two look sizes (``walk.look_size_px`` for a near ball, the full
     frame beyond ``walk.look_full_size_beyond_m``), its renderer and the ball's reference
@@ -136,43 +123,28 @@ class LiveCamera:
         """Render the frame ``cfg`` from the true ``camera`` (eye, forward, up) with the ball
         at ``ball_xy`` (None: none), only ``window`` of it if given, and find the ball; a
         window without the whole ball in it falls back to the whole frame."""
-        return self.find(self.shoot(cfg, ball_xy, camera, window))
-
-    def shoot(self, cfg, ball_xy, camera: tuple, window) -> Shot:
-        """The first half of ``sight``: render the window, or the whole frame without one
-        (the world as it is now; ``find`` needs no world)."""
         eye, fwd, up = (tuple(map(float, v)) for v in camera)
         pose = {"eye": eye, "target": tuple(np.add(eye, fwd)), "up": up}
-        if window is None:
-            return Shot(cfg, ball_xy, pose, None, self.renderer.render(
-                ball_xy, width=cfg.image_width, height=cfg.image_height, **pose))
-        u0, v0, w, h = window
-        return Shot(cfg, ball_xy, pose, window, self.renderer.render(
-            ball_xy, width=w, height=h, **pose, window=(u0, v0, cfg.image_width,
-                                                          cfg.image_height)))
-
-    def find(self, shot: Shot) -> Sighting:
-        """The second half of ``sight``: search the shot; a window without the whole ball in
-        it renders and searches the whole frame."""
-        cfg, frame = shot.cfg, shot.frame
-        if shot.window is not None:
-            u0, v0, w, h = shot.window
+        if window is not None:
+            u0, v0, w, h = window
+            shot = self.renderer.render(ball_xy, width=w, height=h, **pose,
+                                        window=(u0, v0, cfg.image_width, cfg.image_height))
             # searched in place in a frame of its own size: the detector's outline model
             # takes the principal point at the frame's centre and its focal length from
             # the frame's height (the grey beyond the window gives it nothing to match)
             rgb = np.full((cfg.image_height, cfg.image_width, 3), 128, np.uint8)
-            rgb[v0:v0 + h, u0:u0 + w] = frame.rgb
+            rgb[v0:v0 + h, u0:u0 + w] = shot.rgb
             det = self._detect(cfg, np.ascontiguousarray(rgb[..., ::-1]))
             if det is not None and _inside((det.centre_px[0] - u0, det.centre_px[1] - v0),
                                            det.radius_px, w, h):
                 depth = np.ones((cfg.image_height, cfg.image_width), np.float32)
-                depth[v0:v0 + h, u0:u0 + w] = frame.depth
-                return Sighting(det.centre_px, det.radius_px, rgb, depth, shot.window)
-            frame = self.renderer.render(shot.ball_xy, width=cfg.image_width,
-                                         height=cfg.image_height, **shot.pose)
-        det = features.detect(self.reference[id(cfg)], frame.bgr, cfg)
+                depth[v0:v0 + h, u0:u0 + w] = shot.depth
+                return Sighting(det.centre_px, det.radius_px, rgb, depth, window)
+        shot = self.renderer.render(ball_xy, width=cfg.image_width, height=cfg.image_height,
+                                    **pose)
+        det = features.detect(self.reference[id(cfg)], shot.bgr, cfg)
         return Sighting(None if det is None else det.centre_px,
-                        None if det is None else det.radius_px, frame.rgb, frame.depth)
+                        None if det is None else det.radius_px, shot.rgb, shot.depth)
 
     def _detect(self, cfg, bgr: np.ndarray):
         """The window's detection; None for a window of no texture (nothing to find there:
@@ -183,10 +155,7 @@ class LiveCamera:
             return None
 
     def close(self) -> None:
-        """Release the renderer's client (after the search in flight, if any)."""
-        thread = getattr(self, "_thread", None)
-        if thread is not None:
-            thread.shutdown(wait=True, cancel_futures=True)
+        """Release the renderer's client."""
         self.renderer.__exit__(None, None, None)
 
 
@@ -196,9 +165,6 @@ class Eyes(LiveCamera):
     def __init__(self, config: Config, world: WalkWorld, reference_bgr: np.ndarray) -> None:
         self.world = world
         self._open_camera(config, reference_bgr)
-        # OpenCV lets go of the interpreter while it searches: the walk steps meanwhile
-        self._thread = ThreadPoolExecutor(1, "camera") if config.walk.look_in_background \
-            else None
         eye, fwd, up = world.camera_pose()
         pitch = world.torso_pitch()[0]
         # the camera relative to the hip (from the standing pose, in the torso's frame)
@@ -224,14 +190,6 @@ class Eyes(LiveCamera):
     def look(self, t_s: float, hip_x_est: float, hip_z_est: float, pitch: float,
              ball_x_guess: float | None) -> Look:
         """Render the live view, find the ball, localize it with the estimated camera."""
-        return self.look_later(t_s, hip_x_est, hip_z_est, pitch, ball_x_guess)()
-
-    def look_later(self, t_s: float, hip_x_est: float, hip_z_est: float, pitch: float,
-                   ball_x_guess: float | None) -> Callable[[], Look]:
-        """``look`` in two halves: the frame is rendered now, from the world as it is; the
-        search and the ranging run on the camera's thread (``walk.look_in_background``) while
-        the walk steps on. The returned call waits for them and gives the look (call it
-        before the next look: the looks are kept in order)."""
         eye, fwd, up = self.world.camera_pose()
         ball = self.world.ball_position()
         far = ball_x_guess is None or ball_x_guess - hip_x_est > self.far_beyond_m
@@ -240,34 +198,19 @@ class Eyes(LiveCamera):
         view, proj = camera_matrices(cfg, est)
         expected = ball_x_guess is not None and well_in_view(cfg, view, proj, (ball_x_guess, 0.0))
         guess = None if ball_x_guess is None else (ball_x_guess, 0.0, cfg.ball_radius_m)
-        shot = self.shoot(cfg, None if ball is None else (float(ball[0]), float(ball[1])),
+        seen = self.sight(cfg, None if ball is None else (float(ball[0]), float(ball[1])),
                           (eye, fwd, up), self.window(cfg, view, proj, guess))
-
-        def finish() -> Look:
-            seen = self.find(shot)
-            found = None if seen.centre_px is None else ranging.range_ball(
-                seen.centre_px, seen.radius_px, view, proj, cfg.image_width,
-                cfg.image_height, cfg, seen.depth)
-            true_cam = CameraPose(tuple(map(float, eye)), tuple(map(float, fwd)),
-                                  tuple(map(float, up)), "true")
-            return Look(t_s, expected, found is not None,
-                        None if found is None else found.world_xyz_m[0], seen.rgb,
-                        camera_est=est, camera_true=true_cam, window_px=seen.window,
-                        **self._errors(found, ball, eye))
-
-        if self._thread is None:
-            done = finish()
-            self.looks.append(done)
-            return lambda: done
-        pending, kept = self._thread.submit(finish), []
-
-        def result() -> Look:
-            if not kept:  # the first call waits and keeps the look
-                kept.append(pending.result())
-                self.looks.append(kept[0])
-            return kept[0]
-
-        return result
+        found = None if seen.centre_px is None else ranging.range_ball(
+            seen.centre_px, seen.radius_px, view, proj, cfg.image_width, cfg.image_height, cfg,
+            seen.depth)
+        true_cam = CameraPose(tuple(map(float, eye)), tuple(map(float, fwd)),
+                              tuple(map(float, up)), "true")
+        out = Look(t_s, expected, found is not None,
+                   None if found is None else found.world_xyz_m[0], seen.rgb,
+                   camera_est=est, camera_true=true_cam, window_px=seen.window,
+                   **self._errors(found, ball, eye))
+        self.looks.append(out)
+        return out
 
     def _errors(self, found, ball, eye) -> dict:
         """Look's ranging fields: the estimate against the truth (None where unknown)."""

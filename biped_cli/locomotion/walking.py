@@ -89,23 +89,17 @@ class Watch:
         pitch = self.world.torso_pitch()[0]
         leg = {j: q[f"{landed.leg}_{j}"] for j in PITCH_JOINTS}
         hip_x, hip_z = hip_estimate(self.world, ctl.odo.ankle[landed.leg], pitch, leg)
-        pending = self.eyes.look_later(t, hip_x, hip_z, pitch, ctl.target + gap + self.radius)
-        toe_x = ctl.odo.toe_x  # where the robot believes it is at this look
-        ctl.aim_later(lambda: self._seen(pending(), landed, toe_x))
-
-    def _seen(self, look, landed, toe_x: float) -> None:
-        """A look's answer (at once, or when the controller next reads its aim)."""
-        ctl, gap = self.task.ctl, self.cfg.aim_gap_m
+        look = self.eyes.look(t, hip_x, hip_z, pitch, ctl.target + gap + self.radius)
         landed.ball_found = look.found
         if look.found:
             self.misses = 0
             ctl.aim(look.ball_x_est_m - self.radius - gap)
-            landed.est_distance_m = ctl.target + gap - toe_x
+            landed.est_distance_m = ctl.target + gap - ctl.odo.toe_x
         elif look.expected_in_view:
             self.misses += 1
             if self.misses >= self.cfg.lost_after_misses:
                 self.lost = True
-                ctl.aim(toe_x)  # stop safely at the next step
+                ctl.aim(ctl.odo.toe_x)  # stop safely at the next step
 
     def close(self) -> None:
         """Release the camera's renderer and end the film's process."""
@@ -138,7 +132,6 @@ def walk(config: Config, ref: Reference, ball_xy_m, seen_ball_x_m: float | None,
         kicked = None
         try:
             task.run(watch.after_tick)
-            task.ctl.settle()  # the last look's answer, if it is still being searched
             looks = [] if watch.eyes is None else [
                 {"t_s": k.t_s, "expected_in_view": k.expected_in_view, "found": k.found,
                  "ball_x_est_m": k.ball_x_est_m,
