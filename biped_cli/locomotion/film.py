@@ -8,28 +8,24 @@ walk's world and eyes would (the same bytes: ``tests/test_film.py``). The frames
 when they are first read (``PendingFilm``): the walk writes its other files meanwhile, and
 walk.gif last.
 
-The crew is ``python -m biped_cli.locomotion.film`` with two pipes (its standard streams
-carry PyBullet's chatter): the walk's requests in, pickled, and the frames out. It ends when
-its input closes, so a walk that dies leaves no crew behind.
+The crew is ``python -m biped_cli.locomotion.film`` (``locomotion.crew``: two pipes, pickled
+requests in and the frames out; it ends when its input closes).
 """
 
 from __future__ import annotations
 
 import contextlib
-import os
 import pickle
-import subprocess
-import sys
-import tempfile
 import time
 import weakref
 from collections.abc import Sequence
 
 import numpy as np
 
-from biped_cli.errors import FilmError
+from biped_cli.locomotion.crew import Crew, answer, serve
 
 Frame = tuple[float, np.ndarray, "np.ndarray | None"]  # time (s), side view, camera panel
+FILM_NICE = 10  # the crew's niceness above the walk's
 
 
 class FilmCrew:
@@ -37,63 +33,28 @@ class FilmCrew:
 
     def __init__(self, config, motors, guide: bool, ball_xy, live: bool, view: dict) -> None:
         """The crew's world: ``config``'s physics with ``motors`` and the guide (``guide``), a
-        ball at ``ball_xy`` (or none), the camera panel with ``live``, the side ``view``."""
-        crew_in, self._to_crew = os.pipe()
-        self._from_crew, crew_out = os.pipe()
-        self._log = tempfile.TemporaryFile()
-        self._proc = subprocess.Popen(
-            [sys.executable, "-m", "biped_cli.locomotion.film", str(crew_in), str(crew_out)],
-            pass_fds=(crew_in, crew_out), stdin=subprocess.DEVNULL,
-            stdout=subprocess.DEVNULL, stderr=self._log)
-        os.close(crew_in)
-        os.close(crew_out)
-        self._handed = False
-        self._out = os.fdopen(self._to_crew, "wb")
-        self._in = os.fdopen(self._from_crew, "rb")
-        self._send((config, motors, guide, ball_xy, live, view))
-
-    def _send(self, message) -> None:
-        try:  # at once, not when a buffer fills: the crew draws while the walk steps
-            pickle.dump(message, self._out, protocol=pickle.HIGHEST_PROTOCOL)
-            self._out.flush()
-        except BrokenPipeError:
-            raise self._failed() from None
+        ball at ``ball_xy`` (or none), the camera panel with ``live``, the side ``view``. It
+        draws at a lower priority than the walk (``FILM_NICE``): on a busy machine the walk
+        steps first and the film catches up while the other outputs are written."""
+        self._crew = Crew("biped_cli.locomotion.film", "film renderer",
+                          (config, motors, guide, ball_xy, live, view), nice=FILM_NICE)
+        self._proc = self._crew._proc
 
     def shoot(self, t_s: float, pose: tuple, camera: tuple | None) -> None:
         """Ask for the frame at ``t_s``: the world's ``pose()`` and, for the live panel, the
         camera's (ball xy or None, eye, target, up)."""
-        self._send((t_s, pose, camera))
+        self._crew.send((t_s, pose, camera))
 
     def frames(self) -> list[Frame]:
         """Every frame asked for, in order (waits for the last to be drawn)."""
-        self._send(None)
-        self._out.close()
-        try:
-            frames = pickle.load(self._in)
-        except (EOFError, pickle.UnpicklingError):
-            raise self._failed() from None
-        self._handed = True
+        self._crew.end_input()
+        frames = self._crew.receive()
+        self._crew.handed = True
         return frames
 
-    def _failed(self) -> FilmError:
-        self._proc.wait()
-        self._log.seek(0)
-        lines = self._log.read().decode(errors="replace").strip().splitlines()
-        return FilmError("the walk's film renderer stopped (exit "
-                             f"{self._proc.returncode}): {lines[-1] if lines else 'no message'}")
-
     def close(self) -> None:
-        """End the crew and release its pipes: it exits by itself once it has handed its
-        frames back, else (the walk failed or was stopped) it is killed at once."""
-        for f in (self._out, self._in):
-            with contextlib.suppress(OSError):  # a pipe the crew no longer reads
-                f.close()
-        try:
-            self._proc.wait(timeout=10 if self._handed else 0)
-        except subprocess.TimeoutExpired:
-            self._proc.kill()
-            self._proc.wait()
-        self._log.close()
+        """End the crew (killed at once unless it has handed its frames back)."""
+        self._crew.close()
 
 
 class PendingFilm(Sequence):
@@ -147,13 +108,8 @@ def _crew(inp, out) -> None:
                 panel = None if not live or cam is None else camera.render(
                     cam[0], eye=cam[1], target=cam[2], up=cam[3], width=w, height=h).rgb
                 frames.append((t, world.render_side(w, h, **view), panel))
-    pickle.dump(frames, out, protocol=pickle.HIGHEST_PROTOCOL)
-    out.flush()
+    answer(out, frames)
 
 
 if __name__ == "__main__":
-    with os.fdopen(int(sys.argv[1]), "rb") as _inp, os.fdopen(int(sys.argv[2]), "wb") as _out:
-        try:
-            _crew(_inp, _out)
-        except EOFError:  # the walk is gone: nothing to hand back
-            sys.exit(0)
+    serve(_crew)
