@@ -43,8 +43,11 @@ class PeriodicCubic:
         return (3.0 * c3 * d + 2.0 * c2) * d + c1
 
     def value_rate(self, t_s: float) -> tuple[float, float]:
-        """``value`` and ``rate`` at once (one piece lookup)."""
-        d, (c3, c2, c1, c0) = self._piece(t_s)
+        """``value`` and ``rate`` at once (one piece lookup, ``_piece`` inlined: the walk
+        asks six of these every physics step)."""
+        t, breaks = t_s % self.period_s, self.breaks_s
+        i = min(max(bisect.bisect_right(breaks, t) - 1, 0), len(self.coefs) - 1)
+        d, (c3, c2, c1, c0) = t - breaks[i], self.coefs[i]
         return ((c3 * d + c2) * d + c1) * d + c0, (3.0 * c3 * d + 2.0 * c2) * d + c1
 
 
@@ -151,8 +154,10 @@ class Reference:
     def angles_rates(self, leg: str, phase_s: float) -> tuple[dict, dict]:
         """``angles`` and ``rates`` of ``leg`` at once (the walk asks both every step)."""
         t = phase_s + self.offset_s(leg)
-        both = {j: c.value_rate(t) for j, c in self.curves[leg].items()}
-        return {j: v for j, (v, _) in both.items()}, {j: r for j, (_, r) in both.items()}
+        angles, rates = {}, {}
+        for j, c in self.curves[leg].items():
+            angles[j], rates[j] = c.value_rate(t)
+        return angles, rates
 
 
 def gait_reference(pattern: GaitPattern) -> Reference:

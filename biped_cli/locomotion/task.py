@@ -167,8 +167,7 @@ class ThesisWalk:
 
     def _ball_xy(self) -> tuple[float, float]:
         """Simulation truth for the records: the ball's centre (m), nan without a ball."""
-        ball = self.world.ball_position()
-        return (float("nan"),) * 2 if ball is None else (float(ball[0]), float(ball[1]))
+        return self.world.ball_xy() or (float("nan"),) * 2
 
     def score(self, lost: bool, looks: list, film: list, t0: float) -> WalkResult:
         """The walk's result from the world's truth and the records (``lost``: the eyes lost

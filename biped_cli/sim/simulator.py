@@ -193,11 +193,11 @@ class Simulator:
         towards ``target_rad`` with velocity feed-forward ``rate_rad_s``, within the joint's
         effort limit; ``gains`` are (position gain, velocity gain, max speed rad/s)."""
         kp, kd, max_speed = gains
-        self._p.setJointMotorControl2(
-            self._robot, self.joint_index(name), pybullet.POSITION_CONTROL,
-            targetPosition=target_rad, targetVelocity=rate_rad_s, force=self._effort[name],
-            positionGain=kp, velocityGain=kd, maxVelocity=max_speed,
-        )
+        # positional (targetPosition, targetVelocity, force, positionGain, velocityGain,
+        # maxVelocity): a walk commands ~26 000 of these, and keywords cost twice the call
+        self._p.setJointMotorControl2(self._robot, self.joint_index(name),
+                                      pybullet.POSITION_CONTROL, target_rad, rate_rad_s,
+                                      self._effort[name], kp, kd, max_speed)
 
     def step(self, n: int = 1) -> None:
         """Advance the simulation by n fixed time steps."""

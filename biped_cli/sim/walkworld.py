@@ -97,6 +97,7 @@ class WalkWorld(Simulator):
         self.motors = motors
         p = self._p
         self._foot = {s: self._link[f"{s}_foot"] for s in SIDES}
+        self._side_of = {link: side for side, link in self._foot.items()}
         self._names = {v: k for k, v in self._link.items()}
         y = p.getLinkState(self._robot, self._foot["left"], computeForwardKinematics=1)[0][1]
         shape = p.getCollisionShapeData(self._robot, self._foot["left"])[0]
@@ -196,9 +197,8 @@ class WalkWorld(Simulator):
         force = {s: 0.0 for s in SIDES}
         moment = {s: 0.0 for s in SIDES}
         xs: dict[str, list[float]] = {s: [] for s in SIDES}
-        other = None
-        side_of = {v: k for k, v in self._foot.items()}
-        for c in self._p.getContactPoints(bodyA=self._robot, bodyB=self._plane):
+        other, side_of = None, self._side_of
+        for c in self._p.getContactPoints(self._robot, self._plane):  # bodyA, bodyB
             if c[9] <= 0.0:
                 continue
             side = side_of.get(c[3])
@@ -216,8 +216,7 @@ class WalkWorld(Simulator):
         them every physics step and finds the margins at its end)."""
         p, out = self._p, []
         for side in sides:
-            st = p.getLinkState(self._robot, self._foot[side], computeLinkVelocity=1,
-                                computeForwardKinematics=1)
+            st = p.getLinkState(self._robot, self._foot[side], 1, 1)  # velocity, FK
             out.append((st[4], p.getMatrixFromQuaternion(st[5]), st[6], st[7]))
         return tuple(out)
 
@@ -243,6 +242,14 @@ class WalkWorld(Simulator):
         if self._ball is None:
             return None
         return np.array(self._p.getBasePositionAndOrientation(self._ball)[0])
+
+    def ball_xy(self) -> tuple[float, float] | None:
+        """The ball centre's x and y (m) as floats (no numpy: the records ask every step), or
+        None without a ball."""
+        if self._ball is None:
+            return None
+        x, y, _ = self._p.getBasePositionAndOrientation(self._ball)[0]
+        return x, y
 
     def ball_touched(self) -> bool:
         """True while any robot link touches the ball."""
