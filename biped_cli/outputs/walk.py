@@ -8,6 +8,7 @@ thesis's *strides* are learning episodes, ``walk.table_strides``).
 from __future__ import annotations
 
 import math
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -121,12 +122,16 @@ def ending(result: WalkResult, stop_band_m=None) -> str:
 def write_walk_outputs(folder: Path, result: WalkResult, label: dict, ball_xy, radius_m: float,
                        foot_m: tuple[float, float], every: int, fps: float = 5.0,
                        stop_band_m: tuple[float, float] | None = None) -> None:
-    """All of a walk's files into ``folder`` (matplotlib is imported here, for the plots);
-    walk.gif last, so a film still being drawn (``locomotion.film.PendingFilm``) is waited
-    for only once the rest is written."""
-    write_workbook(folder / WALK_XLSX, result, label, ball_xy, stop_band_m)
-    write_ticks(folder / TICKS_CSV, result, label, every)
-    plot_progress(folder / PLOTS[0], result, label, stop_band_m)
-    plot_joints(folder / PLOTS[1], result, label)
-    plot_footprints(folder / PLOTS[2], result, label, ball_xy, radius_m, foot_m)
-    write_film(folder / WALK_GIF, result.film, label, fps, ending(result, stop_band_m))
+    """All of a walk's files into ``folder`` (matplotlib is imported here, for the plots).
+    walk.gif is written on a thread of its own meanwhile: it first waits for a film still
+    being drawn (``locomotion.film.PendingFilm``), and Pillow lets go of the interpreter while
+    it quantizes and encodes; its error, if any, is raised once the rest is written."""
+    with ThreadPoolExecutor(1, "walk.gif") as gif:
+        film = gif.submit(write_film, folder / WALK_GIF, result.film, label, fps,
+                          ending(result, stop_band_m))
+        write_workbook(folder / WALK_XLSX, result, label, ball_xy, stop_band_m)
+        write_ticks(folder / TICKS_CSV, result, label, every)
+        plot_progress(folder / PLOTS[0], result, label, stop_band_m)
+        plot_joints(folder / PLOTS[1], result, label)
+        plot_footprints(folder / PLOTS[2], result, label, ball_xy, radius_m, foot_m)
+        film.result()
