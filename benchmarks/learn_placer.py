@@ -1,14 +1,19 @@
 """Train the learned placer (biped_cli/vision/placer.py) on tune-part draws of the ball set only.
 
-    .venv/bin/python benchmarks/learn_placer.py [--seeds 19 119] [--per-cell 30]
-        [--circles 40] [--hidden 24] [--epochs 60] [--out biped_cli/data/ball_placer.npz]
+    .venv/bin/python benchmarks/learn_placer.py [--model fit|first] [--seeds 19 119]
+        [--per-cell 30] [--circles 40] [--hidden 24] [--epochs 60] [--out PATH]
 
 For every tune-part ball that feature matching finds and whose centre would be refined (a fit
 correlating under ``trusted_ncc``, or a synthesised view's), ``--circles`` circles are drawn
-about the true one: a quarter on it, the rest up to 0.6 radii off, radius within ±15 %. A
-circle within 0.1 radii of the true centre is labelled ball, one farther than 0.2 radii not
-(those between are left out). Features are taken on the probability map learnt about the
-transform's fit, as at run time. The held-out part is never drawn here.
+about the true one: a quarter on it, the rest up to 0.6 radii off. ``--model first`` (the
+first placer, ``data/ball_placer.npz``): radius within ±15 %, a circle within 0.1 radii of
+the true centre is ball, one farther than 0.2 radii not (those between are left out).
+``--model fit`` (the default, ``data/ball_placer_fit.npz``): radius within ±20 %, ball only
+within 0.1 radii *and* 5 % of the true radius, not ball farther than 0.2 radii or 10 % (a
+circle shrunk onto the lit panels of a shaded ball is not the ball's), and the network also
+reads each circle against the transform's fit (``placer.fit_features``). Features are taken
+on the probability map learnt about the transform's fit, as at run time. The held-out part is
+never drawn here.
 """
 
 from __future__ import annotations
@@ -40,7 +45,7 @@ def _fit_of(det, ref) -> tuple[np.ndarray, float, np.ndarray]:
     return centre, float(np.sqrt(sv[0] * sv[1])) * ref.radius, det.scene_keypoints[inl[:, 1], :2]
 
 
-def _circles(s, det, ref, rng, n: int):
+def _circles(s, det, ref, rng, n: int, fit: bool):
     """Features and labels of n circles about the true outline of one ball, or None."""
     centre, radius, inside = _fit_of(det, ref)
     got = placer.circle_maps(s.bgr, 1.0, centre, radius, inside)
@@ -50,9 +55,19 @@ def _circles(s, det, ref, rng, n: int):
     off = rng.uniform(0.0, 0.6, n) * (np.arange(n) >= n // 4)
     ang = rng.uniform(0.0, 2 * np.pi, n)
     cs = to_map(s.centre_px) + k * s.radius_px * off[:, None] * np.c_[np.cos(ang), np.sin(ang)]
-    rs = k * s.radius_px * rng.uniform(0.85, 1.15, n)
-    keep = (off < 0.1) | (off > 0.2)
-    return placer.features(m, cs[keep], rs[keep]), (off[keep] < 0.1).astype(float)
+    dr = rng.uniform(-0.2, 0.2, n) if fit else rng.uniform(-0.15, 0.15, n)
+    rs = k * s.radius_px * (1.0 + dr)
+    if fit:  # a ball's circle has its radius too
+        ball = (off < 0.1) & (np.abs(dr) < 0.05)
+        keep = ball | (off > 0.2) | (np.abs(dr) > 0.1)
+    else:
+        ball = off < 0.1
+        keep = ball | (off > 0.2)
+    x = placer.features(m, cs[keep], rs[keep])
+    if fit:
+        x = np.c_[x, placer.fit_features(cs[keep], rs[keep], (to_map(centre), radius * k,
+                                                              det.ncc, det.view))]
+    return x, ball[keep].astype(float)
 
 
 def main() -> None:
@@ -64,8 +79,10 @@ def main() -> None:
     ap.add_argument("--circles", type=int, default=40, help="circles drawn per ball")
     ap.add_argument("--hidden", type=int, default=24)
     ap.add_argument("--epochs", type=int, default=60)
-    ap.add_argument("--out", type=Path, default=asset_path(placer.PLACER_FILE))
+    ap.add_argument("--model", choices=tuple(placer.PLACER_FILES), default="fit")
+    ap.add_argument("--out", type=Path, help="default: the model's shipped file")
     args = ap.parse_args()
+    out = args.out or asset_path(placer.PLACER_FILES[args.model])
     cfg = VisionConfig(learned_placer=False)
     flat = load_reference(cfg)
     ref = vision.prepare_reference(flat, cfg)
@@ -76,18 +93,18 @@ def main() -> None:
             det = vision.detect(ref, s.bgr, cfg)
             if det is None or (det.ncc >= cfg.trusted_ncc and det.view == 0):
                 continue  # not found, or its fitted centre is kept: nothing to place
-            got = _circles(s, det, ref, rng, args.circles)
+            got = _circles(s, det, ref, rng, args.circles, args.model == "fit")
             if got is not None:
                 xs.append(got[0])
                 ys.append(got[1])
                 used += 1
     x, y = np.concatenate(xs), np.concatenate(ys)
     model = placer.train(x, y, args.hidden, args.epochs, seed=args.seeds[0])
-    model.save(args.out)
+    model.save(out)
     acc = float(((model.score(x) > 0) == (y > 0.5)).mean())
     print(f"{used} balls of tune draws {args.seeds}, {len(x)} circles ({100 * y.mean():.0f} % "
           f"ball); training accuracy {100 * acc:.1f} %; {time.perf_counter() - t0:.0f} s; "
-          f"wrote {args.out}")
+          f"wrote {out}")
 
 
 if __name__ == "__main__":

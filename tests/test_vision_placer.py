@@ -7,6 +7,8 @@ import cv2
 import numpy as np
 import pytest
 
+from biped_cli.assets import asset_path
+from biped_cli.config.vision import VisionConfig
 from biped_cli.vision import placer
 
 
@@ -86,3 +88,49 @@ def test_training_is_seeded_and_learns_a_separable_rule(tmp_path):
     assert np.allclose(back.score(x[:5]), a.score(x[:5]))
     assert placer.load_placer(str(tmp_path / "missing.npz")) is None
 
+
+
+@pytest.fixture(scope="module")
+def fit_model():
+    p = placer.load_placer(str(asset_path(placer.PLACER_FILES["fit"])))
+    assert p is not None, "biped_cli/data/ball_placer_fit.npz is shipped"
+    return p
+
+
+@pytest.mark.parametrize("name", list(placer.PLACER_FILES))
+def test_each_placer_model_has_its_file_and_reads_its_features(name):
+    p = placer.load_placer(str(asset_path(placer.PLACER_FILES[name])))
+    assert p.fit_aware == (name == "fit")
+    assert p.w1.shape[0] == placer.N_FEATURES + placer.N_FIT * p.fit_aware
+    assert set(placer.PLACER_FILES) == set(VisionConfig.__dataclass_fields__["placer_model"]
+                                           .metadata["choices"])
+
+
+def test_fit_features_by_hand():
+    fit = (np.array([10.0, 20.0]), 8.0, 0.7, 2)
+    x = placer.fit_features([[10.0, 20.0], [14.0, 23.0]], [8.0, 4.0], fit)
+    assert np.allclose(x, [[0.0, 0.0, 0.7, 1.0], [5.0 / 8.0, np.log(0.5), 0.7, 1.0]])
+
+
+def test_the_fit_model_prefers_the_true_circle_to_one_shrunk_onto_the_lit_side(fit_model):
+    # the shaded disc's right side is dark: a circle 15 % small, shifted 0.15 R to the lit
+    # left, lies on the lit panels' edge; the fit model calls it not the ball (the first
+    # model, whose labels ignored the radius, scores it above 0)
+    frame = _disc_frame(shade=True)
+    m, to_map, _, k = placer.circle_maps(frame, 1.0, (160.0, 120.0), 40.0, None)
+    c, r = to_map((160.0, 120.0)), 40.0 * k
+    fit = (c + (0.25 * r, 0.0), r * 0.97, 0.7, 1)
+    shrunk = c - (0.15 * r, 0.0)
+    s = fit_model.score(placer.describe(fit_model, m, np.array([c, shrunk]), [r, 0.85 * r], fit))
+    assert s[1] < 0.0 < s[0]
+
+
+def test_the_fit_model_moves_the_centre_only_past_its_margin(fit_model):
+    frame = _disc_frame()
+    off = (np.array([172.0, 120.0]), 40.0)  # the outline's answer, 0.3 R off
+    fitted = (np.array([168.0, 124.0]), 40.0)
+    moved = placer.replace_centre(fit_model, frame, 1.0, fitted, off, None, 0.8, -1e9,
+                                  quality=(0.7, 1))
+    assert moved is not None and np.hypot(*(moved[0] - (160.0, 120.0))) < 4.0
+    assert placer.replace_centre(fit_model, frame, 1.0, fitted, off, None, 0.8, 1e9,
+                                 quality=(0.7, 1)) is None

@@ -39,13 +39,14 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from biped_cli.assets import asset_path
 from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError
 from biped_cli.vision.ballmask import refine_on_colour, work_map
 from biped_cli.vision.candidates import contrast_blobs, contrast_peaks, vote_candidates
 from biped_cli.vision.detectors import available_detectors, features, make_detector
 from biped_cli.vision.matching import match, search_region, verify
-from biped_cli.vision.placer import load_placer, replace_centre
+from biped_cli.vision.placer import PLACER_FILES, load_placer, replace_centre
 from biped_cli.vision.reference import Reference, as_bgr, prepare_reference
 from biped_cli.vision.silhouette import outline_radius, refine_centre
 
@@ -284,7 +285,8 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
             placed = "transform"
         else:
             centre, radius = np.asarray(refined[0]), refined[1]
-        learned = _learned(fitted, (centre, radius), inside, frame, f, cfg, got)
+        learned = _learned(fitted, (centre, radius), inside, frame, f, cfg, got,
+                           (found["ncc"], found.get("view", 0)))
         if learned is not None:
             (centre, radius), placed = learned, "learned placer"
     # The transform's scale is that of the matched panels, which perspective makes a few %
@@ -297,11 +299,12 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
     return centre, radius, source, placed
 
 
-def _learned(fitted, placed, inside, frame, f: float, cfg: VisionConfig, got):
+def _learned(fitted, placed, inside, frame, f: float, cfg: VisionConfig, got, quality):
     """The learned placer's circle (work px) where it clearly beats the outline's, else None
     (also when no placer is shipped)."""
-    placer = load_placer() if cfg.learned_placer else None
+    placer = load_placer(str(asset_path(PLACER_FILES[cfg.placer_model]))) \
+        if cfg.learned_placer else None
     if placer is None:
         return None
     return replace_centre(placer, frame, f, fitted, placed, inside, cfg.outline_search,
-                          cfg.placer_margin, got)
+                          cfg.placer_margin, got, quality)

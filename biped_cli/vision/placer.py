@@ -12,6 +12,13 @@ true ones, near = ball, farther than 0.2 radii = not), scores circles; ``search`
 best-scoring circle on a grid about the fitted centre. The caller keeps the outline's answer
 unless the network prefers its own by a margin: the network places, matching still
 identifies.
+
+Two networks are shipped (``vision.placer_model``): the first (``ball_placer.npz``) labels a
+circle ball by its centre alone, so a circle shrunk onto the lit panels of a shaded ball a
+little off the centre looks as good to it as the true one; the default ``fit`` model
+(``ball_placer_fit.npz``) labels a circle ball only when its radius is right too, and also
+reads each circle against the transform's fit (``fit_features``: how far from its centre, the
+ratio of the radii, its correlation and view), since how far a fit is off depends on them.
 """
 
 from __future__ import annotations
@@ -25,12 +32,14 @@ import numpy as np
 from biped_cli.assets import asset_path
 from biped_cli.vision.ballmask import mapped
 
-PLACER_FILE = "ball_placer.npz"
+PLACER_FILE = "ball_placer.npz"  # the first model (centre-only labels)
+PLACER_FILES = {"first": PLACER_FILE, "fit": "ball_placer_fit.npz"}  # vision.placer_model
 _ANGLES = np.linspace(0.0, 2.0 * np.pi, 48, endpoint=False).astype(np.float32)
 _COS, _SIN = np.cos(_ANGLES), np.sin(_ANGLES)
 _RADII = np.array([0.6, 0.75, 0.9, 1.0, 1.1, 1.25, 1.4], np.float32)  # in circle radii
 _QUANTILES = (0.1, 0.3, 0.5, 0.7, 0.9)
 N_FEATURES = len(_QUANTILES) * (len(_RADII) + 3 + 2)
+N_FIT = 4  # what a fit-aware placer adds (see fit_features)
 
 
 @dataclass(frozen=True)
@@ -43,6 +52,11 @@ class Placer:
     b1: np.ndarray
     w2: np.ndarray
     b2: float
+
+    @property
+    def fit_aware(self) -> bool:
+        """Whether the network also reads the circle against the transform's fit."""
+        return len(self.mean) == N_FEATURES + N_FIT
 
     def score(self, x: np.ndarray) -> np.ndarray:
         """Logit (N,) that each circle of features x (N, N_FEATURES) is the ball's outline."""
@@ -107,6 +121,25 @@ def features(m: dict, centres, radii) -> np.ndarray:
                           axis=1)
 
 
+def fit_features(centres, radii, fit) -> np.ndarray:
+    """(N, N_FIT) description of circles against the transform's fit = (centre, radius, ncc,
+    view), map px: how far off its centre (in its radii), the log of the radii's ratio, the
+    fit's correlation and whether a synthesised view verified. A fit correlating near
+    ``trusted_ncc`` on the reference's side is seldom off; a synthesised view's often is."""
+    cs, rs = np.asarray(centres, np.float32).reshape(-1, 2), np.asarray(radii, np.float32)
+    c0, r0, ncc, view = fit
+    off = np.hypot(cs[:, 0] - c0[0], cs[:, 1] - c0[1]) / r0
+    n = len(cs)
+    return np.c_[off, np.log(rs / r0), np.full(n, ncc), np.full(n, float(view > 0))]
+
+
+def describe(placer: Placer, m: dict, centres, radii, fit=None) -> np.ndarray:
+    """The features the placer reads: ``features``, with ``fit_features`` when it is fit-aware
+    (fit: the transform's centre, radius, correlation and view, map px)."""
+    x = features(m, centres, radii)
+    return np.c_[x, fit_features(centres, radii, fit)] if placer.fit_aware else x
+
+
 def _quantiles(v: np.ndarray) -> np.ndarray:
     """``_QUANTILES`` of v over its last axis (as numpy's linear method), on a new last axis:
     one sort, then fixed interpolation (np.quantile is several times slower here)."""
@@ -118,11 +151,13 @@ def _quantiles(v: np.ndarray) -> np.ndarray:
 
 
 def search(placer: Placer, m: dict, centre, radius: float, window: float = 0.8,
-           radius_range=(0.85, 1.15), inside=None):
+           radius_range=(0.85, 1.15), inside=None, fit=None):
     """The best-scoring circle (centre, radius, logit) within ``window`` radii of centre and
     radius_range of radius (map px), coarse then fine; every point of ``inside``
-    (the matched points) within it. None when no circle holds them."""
+    (the matched points) within it. None when no circle holds them. fit: as for
+    ``describe``."""
     best = None
+    fit = (np.asarray(centre, np.float64), radius, 0.0, 0) if fit is None else fit
     for step, span, rel in ((0.1, window, np.geomspace(*radius_range, 5)),
                             (0.03, 0.12, np.array([0.96, 1.0, 1.04]))):
         c0, r0 = (np.asarray(centre, np.float64), radius) if best is None else best[:2]
@@ -136,7 +171,7 @@ def search(placer: Placer, m: dict, centre, radius: float, window: float = 0.8,
             if not ok.any():
                 return None
             cs, rs = cs[ok], rs[ok]
-        sc = placer.score(features(m, cs, rs))
+        sc = placer.score(describe(placer, m, cs, rs, fit))
         i = int(np.argmax(sc))
         best = (cs[i], float(rs[i]), float(sc[i]))
     return best
@@ -186,21 +221,24 @@ def circle_maps(frame_bgr: np.ndarray, f: float, centre, radius: float, inside, 
 
 
 def replace_centre(placer: Placer, frame_bgr: np.ndarray, f: float, fitted, placed,
-                   inside, window: float, margin: float, got=None):
+                   inside, window: float, margin: float, got=None, quality=(0.0, 0)):
     """The learned placer's circle (centre, radius, work px) when it scores ``margin`` logits
     above the circle already placed, else None.
 
     fitted and placed are (centre, radius) in work px: the transform's (the search window is
-    about it, as in training) and the outline's; got as for ``circle_maps``."""
+    about it, as in training) and the outline's; got as for ``circle_maps``; quality: the
+    fit's correlation and view (a fit-aware placer reads them)."""
     got = circle_maps(frame_bgr, f, fitted[0], fitted[1], inside, got)
     if got is None:
         return None
     m, to_map, from_map, s = got
-    best = search(placer, m, to_map(fitted[0]), fitted[1] * s, window,
-                  inside=None if inside is None else to_map(inside))
+    fit = (to_map(fitted[0]), fitted[1] * s) + tuple(quality)
+    best = search(placer, m, fit[0], fit[1], window,
+                  inside=None if inside is None else to_map(inside), fit=fit)
     if best is None:
         return None
-    own = float(placer.score(features(m, to_map(placed[0])[None], [placed[1] * s]))[0])
+    own = float(placer.score(describe(placer, m, to_map(placed[0])[None], [placed[1] * s],
+                                      fit))[0])
     if best[2] - own < margin:
         return None
     return from_map(best[0]), best[1] / s
