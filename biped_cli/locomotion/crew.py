@@ -1,12 +1,12 @@
 """A second Python process that works for the walk while it steps (the film's crew).
 
 TinyRenderer holds the interpreter lock, so a thread cannot draw while PyBullet steps; a
-process on the other core can. A crew is ``python -m <module> <in-fd> <out-fd> <nice>`` with
-two pipes (its standard streams carry PyBullet's chatter): pickled requests in, pickled
-answers out. Its request pipe is widened (Linux) so that the walk never waits on a full pipe
-for a crew that lags, and it may run at a lower priority. It ends when its input closes, so a
-walk that dies leaves no crew behind; one that stopped is one ``FilmError`` naming the last
-line it wrote.
+process on the other core can. A crew is ``python -m <module> <in-fd> <out-fd>`` with two
+pipes (its standard streams carry PyBullet's chatter): pickled requests in, pickled answers
+out. Its request pipe is widened (Linux) so that the walk never waits on a full pipe for a
+crew that lags. It ends when its input closes, so a walk that dies leaves no crew behind; one
+that stopped is one ``FilmError`` naming the last line it wrote. (A crew at a lower priority
+was tried: on a machine busy with other low-priority work the film then waited 7 s.)
 
 Taking the guided walk's looks in such a process too (answered at the next landing, where the
 aim is first read: the same walk) was built and measured: the walk's own process spent
@@ -38,16 +38,15 @@ PIPE_BYTES = 1 << 20  # a walk's requests (the film's 146 poses are ~75 kB) fit 
 class Crew:
     """The walk's side of a crew: ``send`` requests, ``receive`` answers in order."""
 
-    def __init__(self, module: str, what: str, first, nice: int = 0) -> None:
-        """Start ``python -m module`` (``what`` names it in errors) at ``nice`` (added to
-        this process's niceness) and send it ``first``."""
+    def __init__(self, module: str, what: str, first) -> None:
+        """Start ``python -m module`` (``what`` names it in errors) and send it ``first``."""
         crew_in, self._to_crew = os.pipe()
         self._from_crew, crew_out = os.pipe()
         _widen(self._to_crew)  # requests queue there, not in a walk blocked on a full pipe
         self.what = what
         self._log = tempfile.TemporaryFile()
         self._proc = subprocess.Popen(
-            [sys.executable, "-m", module, str(crew_in), str(crew_out), str(nice)],
+            [sys.executable, "-m", module, str(crew_in), str(crew_out)],
             pass_fds=(crew_in, crew_out), stdin=subprocess.DEVNULL,
             stdout=subprocess.DEVNULL, stderr=self._log)
         os.close(crew_in)
@@ -108,11 +107,9 @@ def _widen(fd: int, size: int = PIPE_BYTES) -> None:
 
 
 def serve(work: Callable[[BinaryIO, BinaryIO], None]) -> None:
-    """A crew's ``__main__``: ``work(requests, answers)`` on the pipes named by argv, at the
-    niceness asked for; a walk that has gone (its pipe closed) ends it quietly."""
-    in_fd, out_fd, nice = (int(a) for a in sys.argv[1:4])
-    if nice:
-        os.nice(nice)
+    """A crew's ``__main__``: ``work(requests, answers)`` on the pipes named by argv; a walk
+    that has gone (its pipe closed) ends it quietly."""
+    in_fd, out_fd = (int(a) for a in sys.argv[1:3])
     with os.fdopen(in_fd, "rb") as requests, os.fdopen(out_fd, "wb") as answers:
         try:
             work(requests, answers)

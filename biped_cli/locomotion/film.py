@@ -25,7 +25,6 @@ import numpy as np
 from biped_cli.locomotion.crew import Crew, answer, serve
 
 Frame = tuple[float, np.ndarray, "np.ndarray | None"]  # time (s), side view, camera panel
-FILM_NICE = 10  # the crew's niceness above the walk's
 
 
 class FilmCrew:
@@ -33,11 +32,9 @@ class FilmCrew:
 
     def __init__(self, config, motors, guide: bool, ball_xy, live: bool, view: dict) -> None:
         """The crew's world: ``config``'s physics with ``motors`` and the guide (``guide``), a
-        ball at ``ball_xy`` (or none), the camera panel with ``live``, the side ``view``. It
-        draws at a lower priority than the walk (``FILM_NICE``): on a busy machine the walk
-        steps first and the film catches up while the other outputs are written."""
+        ball at ``ball_xy`` (or none), the camera panel with ``live``, the side ``view``."""
         self._crew = Crew("biped_cli.locomotion.film", "film renderer",
-                          (config, motors, guide, ball_xy, live, view), nice=FILM_NICE)
+                          (config, motors, guide, ball_xy, live, view))
         self._proc = self._crew._proc
 
     def shoot(self, t_s: float, pose: tuple, camera: tuple | None) -> None:
