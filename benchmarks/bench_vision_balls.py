@@ -70,11 +70,19 @@ def _run(part, args, cfg, ref, balls, empty, gen) -> None:
         det = vision.detect(ref, s.bgr, cfg)
         ms.append((time.perf_counter() - t) * 1000)
         rows.append((s, _err(det, s)))
-    false = [s for s in empty if vision.detect(ref, s.bgr, cfg) is not None]
+    false, free_ms = [], []
+    for s in empty:
+        t = time.perf_counter()
+        if vision.detect(ref, s.bgr, cfg) is not None:
+            false.append(s)
+        free_ms.append((time.perf_counter() - t) * 1000)
     ok = sum(e is not None and e < 0.15 for _, e in rows)
-    print(f"\n{part}: {ok}/{len(rows)} found ({100 * ok / len(rows):.1f} %), "
-          f"{len(false)}/{len(empty)} false balls on ball-free frames; detect "
-          f"{statistics.median(ms):.1f} ms median; set generated in {gen:.0f} s")
+    never = sum(e is None for _, e in rows)
+    print(f"\n{part}: {ok}/{len(rows)} found ({100 * ok / len(rows):.1f} %), {never} never "
+          f"found, {len(false)}/{len(empty)} false balls on ball-free frames; detect "
+          f"{statistics.median(ms):.1f} ms median a ball frame, "
+          f"{statistics.median(free_ms) if free_ms else float('nan'):.1f} ms a ball-free one; "
+          f"set generated in {gen:.0f} s")
     bands = [f"{lo:.0f}-{hi:.0f}" for lo, hi in ball_scenes.BANDS_PX]
     _table(rows, "radius px", bands, lambda s: bands[ball_scenes.band_of(s.radius_px)])
     _table(rows, "kind", ball_scenes.KINDS, lambda s: s.kind)

@@ -182,3 +182,77 @@ def test_the_retry_settings_are_checked():
     for name in ("region_retry_px", "region_retry_min_ncc", "region_retry_min_inliers"):
         assert f"vision.{name}" in problems
     assert not replace(CFG, region_retry_px=()).validate()
+
+
+def test_every_synthesised_view_is_fitted_up_to_views_fitted(monkeypatch):
+    """The reference's own matches first, then the views most matched first: with
+    views_fitted 1 only the most matched view, with 2 the other as well."""
+    from types import SimpleNamespace
+
+    from biped_cli.vision import matching
+
+    ref = SimpleNamespace(view_of=np.repeat([0, 1, 2], [10, 12, 14]), views=((), (), ()))
+    pairs = np.c_[np.arange(36), np.arange(36)]
+    fitted = []
+    monkeypatch.setattr(matching, "_verify_view",
+                        lambda ref, pts, pairs, gray, cfg, size_range, view:
+                        fitted.append(view))
+    for n, want in ((1, [0, 2]), (2, [0, 2, 1]), (0, [0])):
+        fitted.clear()
+        assert matching.verify(ref, None, pairs, None, replace(CFG, views_fitted=n),
+                               (1, 100)) is None
+        assert fitted == want, n
+    fitted.clear()
+    matching.verify(ref, None, pairs, None, CFG, (1, 100), views=1)  # the reference alone
+    assert fitted == [0]
+
+
+def test_a_large_vote_peak_is_described_afresh_at_the_strict_bar(monkeypatch):
+    """large_regions: a vote peak too large to upscale whose whole-frame points do not
+    verify has its region described afresh, verified at the retry's bar; off, it has not."""
+    big = candidates.Candidate((320.0, 240.0), 90.0, 30, np.zeros((0, 2), int))
+    calls = []
+    monkeypatch.setattr(vision, "vote_candidates", lambda *a: [big])
+    monkeypatch.setattr(vision, "verify", lambda *a, **k: None)
+    monkeypatch.setattr(vision, "contrast_blobs", lambda gray, cfg: [])
+    monkeypatch.setattr(vision, "contrast_peaks", lambda gray, cfg: [])
+    monkeypatch.setattr(vision, "search_region",
+                        lambda ref, det, gray, box, cfg, **k: calls.append((box, k)))
+    ref = vision.prepare_reference(load_reference(CFG), CFG)
+    gray = np.random.default_rng(0).integers(0, 255, (480, 640), np.uint8)
+    assert vision._search_scale(ref, gray, CFG, blobs=True) is None
+    (box, kw), = calls
+    assert max(box[2:]) > 2.6 * CFG.region_max_radius_px and kw == {"strict": True}
+    calls.clear()
+    assert vision._search_scale(ref, gray, replace(CFG, large_regions=False), True) is None
+    assert calls == []  # as before: a large peak rests on the whole frame's points
+    calls.clear()
+    assert vision._search_scale(ref, gray, CFG, blobs=False) is None  # other scales: no
+    assert calls == []
+
+
+def test_a_large_region_verifies_at_the_retry_bar(monkeypatch):
+    from biped_cli.vision import matching
+
+    bars = []
+    monkeypatch.setattr(matching, "_search_region_at",
+                        lambda ref, det, gray, box, cfg, target, own_only=False:
+                        bars.append((target, cfg.min_ncc, cfg.min_inliers)))
+    matching.search_region(None, None, None, (0, 0, 300, 300), CFG, strict=True)
+    hard = (CFG.region_retry_min_ncc, CFG.region_retry_min_inliers)
+    assert bars == [(CFG.region_target_px, *hard), *((t, *hard) for t in CFG.region_retry_px)]
+
+
+def test_the_search_settings_are_checked():
+    problems = " ".join(replace(CFG, views_fitted=-1).validate())
+    assert "vision.views_fitted" in problems
+    assert not replace(CFG, views_fitted=1, large_regions=False).validate()
+
+
+def test_the_disc_fit_takes_a_centre_half_a_pixel_from_the_far_edge():
+    """A candidate centre within half a pixel of the map's far edge rounds onto the edge
+    (it used to index past it)."""
+    prob = np.zeros((77, 90), np.float32)
+    prob[50:77, 60:90] = 255.0
+    got = ballmask.fit_disc(prob, (80.0, 76.7), 10.0, 0.8, (0.85, 1.2))
+    assert got is not None and got[0][1] <= 76.7

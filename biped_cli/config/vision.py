@@ -85,6 +85,11 @@ class VisionConfig:
                                                 "empty: the reference alone", "measured")
     view_scales: tuple[float, ...] = _f((1.0, 0.6, 0.35), "reference pyramid of each "
                                         "synthesised view", "measured")
+    views_fitted: int = ranged(2, "synthesised views fitted per candidate after the "
+                               "reference's own points, most matched first (1: only the "
+                               "most matched, as before; a 3-D ball's matches often favour "
+                               "the view that does not fit it)", "measured, docs/vision.md",
+                               lo=0, hi=64)
     region_target_px: int = _f(160, "candidate regions are resized so the object is this wide",
                                "measured")
     region_retry_px: tuple[float, ...] = _f((80.0,), "when a region does not verify at "
@@ -127,6 +132,12 @@ class VisionConfig:
     region_max_radius_px: float = _f(40.0, "candidates are described afresh, upscaled, only "
                                      "when the ball's radius is under this (work px); larger "
                                      "balls have points enough in the whole frame", "measured")
+    large_regions: bool = _f(True, "candidates too large to be described afresh upscaled "
+                             "(a vote peak over region_max_radius_px, a wide contrast peak) "
+                             "are described afresh too when the whole frame's points do not "
+                             "verify them (a vote peak's region at the retry's bar): on "
+                             "gravel or a star field the texture takes the frame's strongest "
+                             "points; false: as before", "measured, docs/vision.md")
     region_min_px: int = _f(10, "smallest candidate region side in the frame (px)", "measured")
     region_contrast: float = _f(30.0, "local grey-level std that marks a textured candidate "
                                 "region", "measured")

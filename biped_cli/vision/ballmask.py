@@ -97,7 +97,9 @@ def fit_disc(prob: np.ndarray, centre, radius: float, search: float, radius_rang
     cx, cy = gx.ravel(), gy.ravel()
     ok = (cx >= 0) & (cx < w) & (cy >= 0) & (cy < h)
     cx, cy = cx[ok], cy[ok]
-    ix, iy = np.round(cx).astype(int), np.round(cy).astype(int)
+    # A centre within half a pixel of the far edge rounds onto it: clip, or it indexes past.
+    ix = np.minimum(np.round(cx), w - 1).astype(int)
+    iy = np.minimum(np.round(cy), h - 1).astype(int)
     for rr in np.geomspace(radius_range[0], radius_range[1], 9) * radius:
         k_in, k_ring = _disc_kernels(rr, ring)
         s_in = cv2.filter2D(p, -1, k_in, borderType=cv2.BORDER_CONSTANT)

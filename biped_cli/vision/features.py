@@ -164,23 +164,29 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
                        views=1 if max(box[2:]) <= small else None)
         if found is not None:
             return found, box, "vote peak, whole-frame points"
-        if max(box[2:]) <= small:
-            found = search_region(ref, region_det, gray, box, cfg)
+        # A large ball on gravel or a star field keeps few of the frame's strongest points:
+        # its region, described afresh (scaled down), has them (large_regions).
+        if max(box[2:]) <= small or (blobs and cfg.large_regions):
+            found = search_region(ref, region_det, gray, box, cfg,
+                                  strict=max(box[2:]) > small)
             if found is not None:
                 return found, box, "vote peak, region described afresh"
-            tried.append(cand)
-            searched.append(box)
+            if max(box[2:]) <= small:  # a large region's strict bar is not a small one's
+                tried.append(cand)
+                searched.append(box)
+    # The widest contrast peak's box (1.7 radii of margin) is wider than a small vote region.
+    widest = 2 * 3.4 * cfg.region_max_radius_px / 2.0 + 4 if cfg.large_regions else small
     for box in _region_candidates(gray, cfg, blob_boxes) if blobs else ():
         x, y, bw, bh = box
         centre = np.array([x + bw / 2.0, y + bh / 2.0])
-        if max(bw, bh) > small or any(
+        if max(bw, bh) > widest or any(
                 np.hypot(*(centre - c.centre_px)) < 0.5 * c.radius_px
                 and 0.5 < max(bw, bh) / (2.6 * c.radius_px) < 2.0 for c in tried):
             continue  # too big to need it, or searched already as a vote candidate
         found = search_region(ref, region_det, gray, box, cfg)
         if found is not None:
             return found, box, "contrast blob, region described afresh"
-        searched.append(box)
+        searched += [box] if max(bw, bh) <= small else []
     return _deblurred(ref, region_det, gray, cfg, searched)
 
 

@@ -20,8 +20,6 @@ from biped_cli.vision.detectors import descriptor_scale, features, norm
 from biped_cli.vision.msac import fit_transform
 from biped_cli.vision.reference import Reference
 
-_VIEWS_FITTED = 1  # synthesised views tried per candidate after the reference, most matched
-
 
 def match(ref: Reference, desc: np.ndarray, cfg: VisionConfig, views: str = "all") -> np.ndarray:
     """Putative matches (K, 2) [reference index, scene index] by ratio or threshold test.
@@ -78,10 +76,10 @@ def verify(ref: Reference, pts: np.ndarray, pairs: np.ndarray, gray: np.ndarray,
            cfg: VisionConfig, size_range, views: int | None = None) -> dict | None:
     """Fit reference -> image on the matches and check it; a result dict or None.
 
-    The reference's own matches are fitted first, then (unless ``views`` is 1) those of the
-    synthesised view (``reference.tilted_view``) with the most matches, each on its own; the
-    better-correlating fit that passes is the answer. size_range bounds the imaged ball
-    diameter (image px).
+    The reference's own matches are fitted first, then (unless ``views`` is 1) those of up to
+    ``views_fitted`` synthesised views (``reference.tilted_view``), most matched first, each
+    on its own; the best-correlating fit that passes is the answer. size_range bounds the
+    imaged ball diameter (image px).
     """
     if len(pairs) < cfg.min_inliers:
         return None
@@ -90,7 +88,7 @@ def verify(ref: Reference, pts: np.ndarray, pairs: np.ndarray, gray: np.ndarray,
     best = None
     # The reference itself first, then the synthesised views with the most matches.
     order = [0] + [v for v in np.argsort(-counts, kind="stable") if v != 0]
-    for v in order[:views or 1 + _VIEWS_FITTED]:
+    for v in order[:views or 1 + cfg.views_fitted]:
         if counts[v] < cfg.min_inliers or (v > 0 and counts[v] < counts[0]):
             continue  # a view with fewer matches than the reference's own sees less of it
         found = _verify_view(ref, pts, pairs[view_of == v], gray, cfg, size_range, int(v))
@@ -117,7 +115,8 @@ def _verify_view(ref, pts, pairs, gray, cfg: VisionConfig, size_range, view: int
 
 
 def search_region(ref: Reference, det, gray: np.ndarray, box, cfg: VisionConfig,
-                  own_only: bool = False, deblur: bool = False) -> dict | None:
+                  own_only: bool = False, deblur: bool = False,
+                  strict: bool = False) -> dict | None:
     """Describe one region (x, y, w, h) afresh, resized so a ball filling it is
     ``region_target_px`` wide, and verify; the result in frame pixels, or None.
 
@@ -132,16 +131,20 @@ def search_region(ref: Reference, det, gray: np.ndarray, box, cfg: VisionConfig,
     reach ``min_ncc`` more easily there).
 
     ``deblur``: search only the region with a motion blur undone (``biped_cli.vision.deblur``),
-    the last resort for a small region that verified no other way."""
-    strict = replace(cfg, min_ncc=max(cfg.min_ncc, cfg.region_retry_min_ncc),
-                     min_inliers=max(cfg.min_inliers, cfg.region_retry_min_inliers))
+    the last resort for a small region that verified no other way.
+
+    ``strict``: verify at the retry's bar from the first width on (a large region, described
+    afresh, scaled down: on gravel a chance pattern of its points reaches ``min_ncc``)."""
+    hard = replace(cfg, min_ncc=max(cfg.min_ncc, cfg.region_retry_min_ncc),
+                   min_inliers=max(cfg.min_inliers, cfg.region_retry_min_inliers))
     if deblur:
-        return _search_deblurred(ref, det, gray, box, strict)
-    found = _search_region_at(ref, det, gray, box, cfg, cfg.region_target_px, own_only)
+        return _search_deblurred(ref, det, gray, box, hard)
+    found = _search_region_at(ref, det, gray, box, hard if strict else cfg,
+                              cfg.region_target_px, own_only)
     if found is not None or own_only:
         return found
     for target in cfg.region_retry_px:
-        found = _search_region_at(ref, det, gray, box, strict, target)
+        found = _search_region_at(ref, det, gray, box, hard, target)
         if found is not None:
             return found
     return None
