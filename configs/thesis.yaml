@@ -109,6 +109,7 @@ vision:
   region_max_candidates: 4  # most high-contrast blob regions examined per frame, after the vote candidates [measured]
   contrast_peaks: 4  # most centre-surround contrast peaks (small balls on fine texture) examined per frame, after the contrast blobs [measured, docs/vision.md]
   contrast_peak_min: 15.0  # least contrast of a peak: grey-level std inside minus around it [measured]
+  contrast_peak_margin: 1.7  # a contrast peak's region reaches this many of its radii from its centre (the peak's place and radius are coarse) [measured, docs/vision.md]
   region_max_radius_px: 40.0  # candidates are described afresh, upscaled, only when the ball's radius is under this (work px); larger balls have points enough in the whole frame [measured]
   large_regions: true  # candidates too large to be described afresh upscaled (a vote peak over region_max_radius_px, a wide contrast peak) are described afresh too when the whole frame's points do not verify them (a vote peak's region at the retry's bar): on gravel or a star field the texture takes the frame's strongest points; false: as before [measured, docs/vision.md]
   region_min_px: 10  # smallest candidate region side in the frame (px) [measured]

@@ -256,3 +256,32 @@ def test_the_disc_fit_takes_a_centre_half_a_pixel_from_the_far_edge():
     prob[50:77, 60:90] = 255.0
     got = ballmask.fit_disc(prob, (80.0, 76.7), 10.0, 0.8, (0.85, 1.2))
     assert got is not None and got[0][1] <= 76.7
+
+
+def test_a_wide_contrast_peak_is_searched_and_a_wide_blob_is_not(monkeypatch):
+    """The widest contrast peaks' boxes exceed a small region's; with large_regions they
+    are searched (they were always skipped as too big), while a blob that wide still is."""
+    wide_blob, wide_peak = (10, 10, 130, 130), (300, 200, 130, 130)
+    calls = []
+    monkeypatch.setattr(vision, "vote_candidates", lambda *a: [])
+    monkeypatch.setattr(vision, "contrast_blobs", lambda gray, cfg: [wide_blob])
+    monkeypatch.setattr(vision, "contrast_peaks", lambda gray, cfg: [wide_peak])
+    monkeypatch.setattr(vision, "search_region",
+                        lambda ref, det, gray, box, cfg, **k: calls.append(box))
+    ref = vision.prepare_reference(load_reference(CFG), CFG)
+    gray = np.random.default_rng(0).integers(0, 255, (480, 640), np.uint8)
+    assert vision._search_scale(ref, gray, CFG, blobs=True) is None
+    assert calls == [wide_peak]
+    calls.clear()
+    assert vision._search_scale(ref, gray, replace(CFG, large_regions=False), True) is None
+    assert calls == []
+
+
+def test_the_contrast_peak_margin_sets_the_box():
+    centre, radius = (420.0, 130.0), 18.0
+    gray = cv2.cvtColor(_ball_on("gravel", radius, centre), cv2.COLOR_BGR2GRAY)
+    a = candidates.contrast_peaks(gray, CFG)[0]
+    b = candidates.contrast_peaks(gray, replace(CFG, contrast_peak_margin=3.4))[0]
+    assert b[2] == pytest.approx(2 * (a[2] - 4) + 4, abs=2)
+    assert "vision.contrast_peak_margin" in " ".join(
+        replace(CFG, contrast_peak_margin=0.5).validate())

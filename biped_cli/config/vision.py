@@ -129,6 +129,10 @@ class VisionConfig:
                              "measured, docs/vision.md")
     contrast_peak_min: float = _f(15.0, "least contrast of a peak: grey-level std inside "
                                   "minus around it", "measured")
+    contrast_peak_margin: float = ranged(1.7, "a contrast peak's region reaches this many "
+                                         "of its radii from its centre (the peak's place "
+                                         "and radius are coarse)", "measured, "
+                                         "docs/vision.md", lo=1.0, hi=5.0)
     region_max_radius_px: float = _f(40.0, "candidates are described afresh, upscaled, only "
                                      "when the ball's radius is under this (work px); larger "
                                      "balls have points enough in the whole frame", "measured")

@@ -179,8 +179,9 @@ def contrast_peaks(gray: np.ndarray, cfg: VisionConfig) -> list[tuple[int, int, 
         r, rs = radii[k], radii[k] / _PEAK_STRIDE
         score[:, max(0, int(iy - rs)):int(iy + rs + 1), max(0, int(ix - rs)):int(ix + rs + 1)] = -1
         y, x = iy * _PEAK_STRIDE, ix * _PEAK_STRIDE
-        side = int(3.4 * r * 2) + 4  # work px: the half-size radius doubled; 1.7 radii of
-        # margin, since the peak's place and radius are coarse
+        # work px: the half-size radius doubled, with contrast_peak_margin radii of margin
+        # each side, since the peak's place and radius are coarse
+        side = int(2 * cfg.contrast_peak_margin * r * 2) + 4
         x0, y0 = int(max(0, 2 * x - side / 2)), int(max(0, 2 * y - side / 2))
         out.append((x0, y0, min(side, W - x0), min(side, H - y0)))
     return out

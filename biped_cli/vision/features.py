@@ -174,12 +174,12 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
             if max(box[2:]) <= small:  # a large region's strict bar is not a small one's
                 tried.append(cand)
                 searched.append(box)
-    # The widest contrast peak's box (1.7 radii of margin) is wider than a small vote region.
-    widest = 2 * 3.4 * cfg.region_max_radius_px / 2.0 + 4 if cfg.large_regions else small
-    for box in _region_candidates(gray, cfg, blob_boxes) if blobs else ():
+    for box, peak in _region_candidates(gray, cfg, blob_boxes) if blobs else ():
         x, y, bw, bh = box
         centre = np.array([x + bw / 2.0, y + bh / 2.0])
-        if max(bw, bh) > widest or any(
+        # A contrast peak is a small ball by construction, but its wider margin makes the
+        # widest radii's boxes wider than a small vote region's: kept (large_regions).
+        if (max(bw, bh) > small and not (peak and cfg.large_regions)) or any(
                 np.hypot(*(centre - c.centre_px)) < 0.5 * c.radius_px
                 and 0.5 < max(bw, bh) / (2.6 * c.radius_px) < 2.0 for c in tried):
             continue  # too big to need it, or searched already as a vote candidate
@@ -200,9 +200,10 @@ def _deblurred(ref: Reference, det, gray: np.ndarray, cfg: VisionConfig, boxes):
 
 
 def _region_candidates(gray: np.ndarray, cfg: VisionConfig, blob_boxes):
-    """The contrast blobs, then (only if none verified) the contrast peaks."""
-    yield from blob_boxes
-    yield from contrast_peaks(gray, cfg)
+    """The contrast blobs, then (only if none verified) the contrast peaks, as (box, is a
+    peak)."""
+    yield from ((box, False) for box in blob_boxes)
+    yield from ((box, True) for box in contrast_peaks(gray, cfg))
 
 
 def _clip(box, w: int, h: int) -> tuple[int, int, int, int]:
