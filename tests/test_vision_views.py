@@ -207,28 +207,28 @@ def test_every_synthesised_view_is_fitted_up_to_views_fitted(monkeypatch):
     assert fitted == [0]
 
 
-def test_a_large_vote_peak_is_described_afresh_at_the_strict_bar(monkeypatch):
+def test_a_large_vote_peak_is_described_afresh_last_at_the_strict_bar(monkeypatch):
     """large_regions: a vote peak too large to upscale whose whole-frame points do not
-    verify has its region described afresh, verified at the retry's bar; off, it has not."""
+    verify has its region described afresh, verified at the retry's bar, after every other
+    search (the other scales included); off, it has not."""
     big = candidates.Candidate((320.0, 240.0), 90.0, 30, np.zeros((0, 2), int))
     calls = []
     monkeypatch.setattr(vision, "vote_candidates", lambda *a: [big])
-    monkeypatch.setattr(vision, "verify", lambda *a, **k: None)
+    monkeypatch.setattr(vision, "verify", lambda *a, **k: calls.append("verify"))
     monkeypatch.setattr(vision, "contrast_blobs", lambda gray, cfg: [])
     monkeypatch.setattr(vision, "contrast_peaks", lambda gray, cfg: [])
     monkeypatch.setattr(vision, "search_region",
                         lambda ref, det, gray, box, cfg, **k: calls.append((box, k)))
     ref = vision.prepare_reference(load_reference(CFG), CFG)
     gray = np.random.default_rng(0).integers(0, 255, (480, 640), np.uint8)
-    assert vision._search_scale(ref, gray, CFG, blobs=True) is None
-    (box, kw), = calls
+    assert vision._search(ref, gray, CFG) is None
+    regions = [c for c in calls if c != "verify"]
+    assert len(regions) == 1 and calls[-1] is regions[0], calls
+    box, kw = regions[0]
     assert max(box[2:]) > 2.6 * CFG.region_max_radius_px and kw == {"strict": True}
     calls.clear()
-    assert vision._search_scale(ref, gray, replace(CFG, large_regions=False), True) is None
-    assert calls == []  # as before: a large peak rests on the whole frame's points
-    calls.clear()
-    assert vision._search_scale(ref, gray, CFG, blobs=False) is None  # other scales: no
-    assert calls == []
+    assert vision._search(ref, gray, replace(CFG, large_regions=False)) is None
+    assert all(c == "verify" for c in calls)  # as before: it rests on the frame's points
 
 
 def test_a_large_region_verifies_at_the_retry_bar(monkeypatch):
@@ -260,7 +260,8 @@ def test_the_disc_fit_takes_a_centre_half_a_pixel_from_the_far_edge():
 
 def test_a_wide_contrast_peak_is_searched_and_a_wide_blob_is_not(monkeypatch):
     """The widest contrast peaks' boxes exceed a small region's; with large_regions they
-    are searched (they were always skipped as too big), while a blob that wide still is."""
+    are searched, last (they were always skipped as too big); a blob that wide still is
+    not."""
     wide_blob, wide_peak = (10, 10, 130, 130), (300, 200, 130, 130)
     calls = []
     monkeypatch.setattr(vision, "vote_candidates", lambda *a: [])
@@ -270,10 +271,13 @@ def test_a_wide_contrast_peak_is_searched_and_a_wide_blob_is_not(monkeypatch):
                         lambda ref, det, gray, box, cfg, **k: calls.append(box))
     ref = vision.prepare_reference(load_reference(CFG), CFG)
     gray = np.random.default_rng(0).integers(0, 255, (480, 640), np.uint8)
-    assert vision._search_scale(ref, gray, CFG, blobs=True) is None
+    large = []
+    assert vision._search_scale(ref, gray, CFG, blobs=True, large=large) is None
+    assert calls == [] and large == [wide_peak]  # kept for the last search
+    assert vision._search(ref, gray, CFG) is None
     assert calls == [wide_peak]
     calls.clear()
-    assert vision._search_scale(ref, gray, replace(CFG, large_regions=False), True) is None
+    assert vision._search(ref, gray, replace(CFG, large_regions=False)) is None
     assert calls == []
 
 

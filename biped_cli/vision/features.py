@@ -113,7 +113,8 @@ def _search(ref: Reference, gray: np.ndarray, cfg: VisionConfig):
     (grass, gravel, carpet) loses the frame's strongest points to the texture, which a
     half-size copy averages away while the ball's panels stay; a small, blurred ball has too
     few points at the work size, which a double-size copy gives it."""
-    found = _search_scale(ref, gray, cfg, blobs=True)
+    large: list = []  # the work size's large regions, searched last (large_regions)
+    found = _search_scale(ref, gray, cfg, blobs=True, large=large)
     for scale in cfg.search_scales:
         if found is not None:
             break
@@ -125,11 +126,25 @@ def _search(ref: Reference, gray: np.ndarray, cfg: VisionConfig):
             res = dict(res, affine=res["affine"] / scale, pts=res["pts"].copy())
             res["pts"][:, :3] /= scale
             found = res, tuple(int(round(v / scale)) for v in box), f"{how}, at {scale:g} scale"
+    # Last, the large regions described afresh: a large vote peak's (on gravel or a star
+    # field the texture takes the frame's strongest points), then the widest contrast
+    # peaks', at the retry's bar. After every other search, so that no ball found without
+    # them changes (inline, a close tumbled ball verified at the trusted correlation kept
+    # the transform's centre, 0.17 R off, and a wide peak inside a 137 px ball fitted a
+    # chance pattern, where the half-size copy placed both right).
+    for box in large if found is None else ():
+        got = search_region(ref, make_detector(cfg.detector, cfg.n_scene_points), gray, box,
+                            cfg, strict=True)
+        if got is not None:
+            return got, box, "large region, described afresh"
     return found
 
 
-def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bool):
-    """The first verified candidate in this copy of the frame, or None."""
+def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bool,
+                  large: list | None = None):
+    """The first verified candidate in this copy of the frame, or None; the boxes of the
+    large vote peaks that did not verify on the whole frame's points, and of the widest
+    contrast peaks, go to ``large``."""
     pts, desc = features(make_detector(cfg.detector, cfg.frame_points), gray, cfg.frame_points)
     if desc is None:
         desc, pts = np.zeros((0, 32), np.uint8), np.zeros((0, 5))
@@ -164,22 +179,21 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
                        views=1 if max(box[2:]) <= small else None)
         if found is not None:
             return found, box, "vote peak, whole-frame points"
-        # A large ball on gravel or a star field keeps few of the frame's strongest points:
-        # its region, described afresh (scaled down), has them (large_regions).
-        if max(box[2:]) <= small or (blobs and cfg.large_regions):
-            found = search_region(ref, region_det, gray, box, cfg,
-                                  strict=max(box[2:]) > small)
+        if max(box[2:]) <= small:
+            found = search_region(ref, region_det, gray, box, cfg)
             if found is not None:
                 return found, box, "vote peak, region described afresh"
-            if max(box[2:]) <= small:  # a large region's strict bar is not a small one's
-                tried.append(cand)
-                searched.append(box)
+            tried.append(cand)
+            searched.append(box)
+        elif large is not None and cfg.large_regions:
+            large.append(box)  # searched last (see _search)
     for box, peak in _region_candidates(gray, cfg, blob_boxes) if blobs else ():
         x, y, bw, bh = box
         centre = np.array([x + bw / 2.0, y + bh / 2.0])
-        # A contrast peak is a small ball by construction, but its wider margin makes the
-        # widest radii's boxes wider than a small vote region's: kept (large_regions).
-        if (max(bw, bh) > small and not (peak and cfg.large_regions)) or any(
+        if max(bw, bh) > small and peak and large is not None and cfg.large_regions:
+            large.append(box)  # the widest peaks' margin makes them large: searched last
+            continue
+        if max(bw, bh) > small or any(
                 np.hypot(*(centre - c.centre_px)) < 0.5 * c.radius_px
                 and 0.5 < max(bw, bh) / (2.6 * c.radius_px) < 2.0 for c in tried):
             continue  # too big to need it, or searched already as a vote candidate
