@@ -4,6 +4,9 @@ Numbers from the thesis carry their section; the rest were chosen by measurement
 ``benchmarks/bench_vision.py`` and ``tests/test_vision.py`` (see ``docs/vision.md``).
 """
 
+# size: one frozen dataclass holds every vision setting with its help text and source (config
+# is data, parsed once); splitting it would split one section of the config file
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
