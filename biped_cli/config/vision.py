@@ -4,6 +4,9 @@ Numbers from the thesis carry their section; the rest were chosen by measurement
 ``benchmarks/bench_vision.py`` and ``tests/test_vision.py`` (see ``docs/vision.md``).
 """
 
+# size: one frozen dataclass holds every vision setting with its help text and source (config
+# is data, parsed once); splitting it would split one section of the config file
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -85,6 +88,11 @@ class VisionConfig:
                                                 "empty: the reference alone", "measured")
     view_scales: tuple[float, ...] = _f((1.0, 0.6, 0.35), "reference pyramid of each "
                                         "synthesised view", "measured")
+    views_fitted: int = ranged(2, "synthesised views fitted per candidate after the "
+                               "reference's own points, most matched first (1: only the "
+                               "most matched, as before; a 3-D ball's matches often favour "
+                               "the view that does not fit it)", "measured, docs/vision.md",
+                               lo=0, hi=64)
     region_target_px: int = _f(160, "candidate regions are resized so the object is this wide",
                                "measured")
     region_retry_px: tuple[float, ...] = _f((80.0,), "when a region does not verify at "
@@ -124,9 +132,19 @@ class VisionConfig:
                              "measured, docs/vision.md")
     contrast_peak_min: float = _f(15.0, "least contrast of a peak: grey-level std inside "
                                   "minus around it", "measured")
+    contrast_peak_margin: float = ranged(1.7, "a contrast peak's region reaches this many "
+                                         "of its radii from its centre (the peak's place "
+                                         "and radius are coarse)", "measured, "
+                                         "docs/vision.md", lo=1.0, hi=5.0)
     region_max_radius_px: float = _f(40.0, "candidates are described afresh, upscaled, only "
                                      "when the ball's radius is under this (work px); larger "
                                      "balls have points enough in the whole frame", "measured")
+    large_regions: bool = _f(True, "candidates too large to be described afresh upscaled "
+                             "(a vote peak over region_max_radius_px, a wide contrast peak) "
+                             "are described afresh too when the whole frame's points do not "
+                             "verify them (a vote peak's region at the retry's bar): on "
+                             "gravel or a star field the texture takes the frame's strongest "
+                             "points; false: as before", "measured, docs/vision.md")
     region_min_px: int = _f(10, "smallest candidate region side in the frame (px)", "measured")
     region_contrast: float = _f(30.0, "local grey-level std that marks a textured candidate "
                                 "region", "measured")
