@@ -1,19 +1,23 @@
 """Wall time of one walk to a ball 3 m ahead (its centre) through the whole mission
 (see, tables, walk, outputs), its split, and the walk against a bare PyBullet loop.
 
-Run: python benchmarks/bench_walk.py
+Run: PYTHONPATH=benchmarks python benchmarks/bench_walk.py [--repeats 5]
 
-The first walk learns the tables, the second reuses them (the case the README times). During
-the second, the time spent rendering (the side view for walk.gif, the torso camera's looks)
+The first walk learns the tables, the others reuse them (the case the README times). During
+each, the time spent rendering (the side view for walk.gif, the torso camera's looks)
 and detecting is summed by wrapping those calls in this process. The reference
 (``walk_reference.py``) steps a bare guided loop on the same URDF for the same simulated time,
-with no camera; the ratio is the second walk's loop (looks and frames included) over it.
+with no camera; the ratio is a walk's loop (looks and frames included) over it. This host's
+speed drifts by half within minutes, so the reused-table walk and the bare loop alternate
+``--repeats`` times and the median of the pairs' ratios is the figure.
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import resource
+import statistics
 import tempfile
 import time
 from collections import defaultdict
@@ -54,49 +58,71 @@ def _children_cpu() -> float:
     return use.ru_utime + use.ru_stime
 
 
+def _walk_once(cfg, tmp: Path, label: str) -> dict:
+    """One whole mission to the ball 3 m ahead; prints its split, returns its timings (s)."""
+    SPENT.clear()
+    CPU.clear()
+    CALLS.clear()
+    t0, kids = time.perf_counter(), _children_cpu()
+    out = run_walk(cfg, WalkRequest((3.0, 0.0), tmp, tmp / "lookup.sqlite"))
+    wall, film_cpu = time.perf_counter() - t0, _children_cpu() - kids
+    info, t = out.info, out.info["timings_s"]
+    print(f"{label}: {wall:.2f} s wall; outcome {info['outcome']}, gap "
+          f"{info['stop_gap_m']:.3f} m, {info['steps']} steps, phase {info['phase']}")
+    print("  split: " + ", ".join(f"{k} {v:.2f}" for k, v in t.items()))
+    print("  inside: " + ", ".join(f"{k} {SPENT[k]:.2f} s ({CALLS[k]} calls)" for k in SPENT
+                                   if k != "walk loop"))
+    print(f"  the film's process (locomotion.film, its start-up included): {film_cpu:.2f} s "
+          f"CPU; walk.gif waited {t['film_wait_s']:.2f} s for its frames once the other "
+          "files were written (film_wait_s)")
+    seen = sum(v for k, v in SPENT.items() if k != "walk loop")
+    seen_cpu = sum(v for k, v in CPU.items() if k != "walk loop")
+    return {"walk": t["walk_s"], "simulated": t["simulated_s"], "seen": seen,
+            "cpu": CPU["walk loop"], "seen_cpu": seen_cpu}
+
+
+def _bare_once(cfg, simulated_s: float) -> tuple[float, float, int]:
+    """The bare loop of the same simulated length: (wall s, CPU s, physics steps)."""
+    phys = cfg.physics
+    c0 = time.process_time()
+    wall, steps = bare_walk(resolve_urdf(phys.urdf), simulated_s, phys.time_step_s,
+                            phys.solver_iterations)
+    return wall, time.process_time() - c0, steps
+
+
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5,
+                        help="walk-and-bare pairs after the first walk, interleaved")
+    repeats = parser.parse_args().repeats
     cfg = resolve(None, {"walk": {"robot": "thesis10"}})  # the guided thesis walk
     _timed(walkworld.WalkWorld, "render_side", "side view (walk.gif)")
     _timed(scene.SceneRenderer, "render", "camera render")
     _timed(features, "detect", "ball detection")
     _timed(walk_mission, "walk", "walk loop")  # the walk alone, looks and frames included
     tmp = Path(tempfile.mkdtemp())
-    for label in ("first (learns the tables)", "again (reuses them)"):
-        SPENT.clear()
-        CPU.clear()
-        CALLS.clear()
-        t0, kids = time.perf_counter(), _children_cpu()
-        out = run_walk(cfg, WalkRequest((3.0, 0.0), tmp, tmp / "lookup.sqlite"))
-        wall, film_cpu = time.perf_counter() - t0, _children_cpu() - kids
-        info, t = out.info, out.info["timings_s"]
-        print(f"{label}: {wall:.2f} s wall; outcome {info['outcome']}, gap "
-              f"{info['stop_gap_m']:.3f} m, {info['steps']} steps, phase {info['phase']}")
-        print("  split: " + ", ".join(f"{k} {v:.2f}" for k, v in t.items()))
-        print("  inside: " + ", ".join(f"{k} {SPENT[k]:.2f} s ({CALLS[k]} calls)" for k in SPENT
-                                       if k != "walk loop"))
-        print(f"  real-time factor of the walk: {t['simulated_s'] / t['walk_s']:.1f}")
-        print(f"  the film's process (locomotion.film, its start-up included): {film_cpu:.2f} s "
-              f"CPU; walk.gif waited {t['film_wait_s']:.2f} s for its frames once the other "
-              "files were written (film_wait_s)")
-    phys = cfg.physics
-    c0 = time.process_time()
-    bare, steps = bare_walk(resolve_urdf(phys.urdf), t["simulated_s"], phys.time_step_s,
-                            phys.solver_iterations)
-    bare_cpu = time.process_time() - c0
-    print(f"bare PyBullet loop, same URDF, guide and {t['simulated_s']:.1f} simulated s "
-          f"({steps} steps), no camera: {bare:.2f} s")
-    seen = sum(v for k, v in SPENT.items() if k != "walk loop")
-    seen_cpu = sum(v for k, v in CPU.items() if k != "walk loop")
-    print(f"walk loop / bare loop: {t['walk_s'] / bare:.2f} (target <= 1.5); load average "
-          f"{os.getloadavg()[0]:.2f} on 2 cores")
-    print(f"  of which renders and detection / bare loop: {seen / bare:.2f}; the rest of the "
-          f"walk loop (physics, controller, task, records) / bare loop: "
-          f"{(t['walk_s'] - seen) / bare:.2f}")
-    loop_cpu = CPU["walk loop"]
-    print(f"process CPU: walk loop {loop_cpu:.2f} s, of it renders and detection "
-          f"{seen_cpu:.2f} s, the rest {loop_cpu - seen_cpu:.2f} s; bare loop {bare_cpu:.2f} s "
-          f"(walk loop / bare {loop_cpu / bare_cpu:.2f}, the rest / bare "
-          f"{(loop_cpu - seen_cpu) / bare_cpu:.2f})")
+    _walk_once(cfg, tmp, "first (learns the tables)")
+    pairs = []
+    for i in range(repeats):
+        walk = _walk_once(cfg, tmp, f"again {i + 1} (reuses them)")
+        bare, bare_cpu, steps = _bare_once(cfg, walk["simulated"])
+        pairs.append((walk, bare, bare_cpu))
+        print(f"  bare PyBullet loop, same URDF, guide and {walk['simulated']:.1f} simulated s "
+              f"({steps} steps), no camera: {bare:.2f} s wall, {bare_cpu:.2f} s CPU; walk loop "
+              f"/ bare {walk['walk'] / bare:.2f} wall, {walk['cpu'] / bare_cpu:.2f} CPU")
+    med = statistics.median
+    ratios = [w["walk"] / b for w, b, _ in pairs]
+    cpu_ratios = [w["cpu"] / c for w, _, c in pairs]
+    print(f"walk loop / bare loop, median of {repeats} interleaved pairs: {med(ratios):.2f} "
+          f"wall (range {min(ratios):.2f}-{max(ratios):.2f}; target <= 1.5), "
+          f"{med(cpu_ratios):.2f} CPU; load average {os.getloadavg()[0]:.2f} on 2 cores")
+    print(f"  medians: walk loop {med(w['walk'] for w, _, _ in pairs):.2f} s wall "
+          f"({med(w['cpu'] for w, _, _ in pairs):.2f} s CPU, of it renders and detection "
+          f"{med(w['seen_cpu'] for w, _, _ in pairs):.2f} s), bare loop "
+          f"{med(b for _, b, _ in pairs):.2f} s wall ({med(c for _, _, c in pairs):.2f} s CPU)")
+    print(f"  renders and detection / bare loop: {med(w['seen'] / b for w, b, _ in pairs):.2f};"
+          f" the rest of the walk loop (physics, controller, task, records) / bare loop: "
+          f"{med((w['walk'] - w['seen']) / b for w, b, _ in pairs):.2f}")
 
 
 if __name__ == "__main__":
