@@ -58,8 +58,9 @@ def predicted_balls(ref: Reference, pts: np.ndarray, pairs: np.ndarray):
 
 
 def vote_candidates(ref: Reference, pts: np.ndarray, pairs: np.ndarray, shape,
-                    cfg: VisionConfig) -> list[Candidate]:
-    """Peaks of the match votes over position and size, most votes first."""
+                    cfg: VisionConfig, most: int | None = None) -> list[Candidate]:
+    """Peaks of the match votes over position and size, most votes first: at most
+    ``vote_candidates``, or ``most`` when fewer will be looked at."""
     if len(pairs) < cfg.min_inliers or cfg.vote_candidates == 0:
         return []
     h, w = shape
@@ -74,24 +75,27 @@ def vote_candidates(ref: Reference, pts: np.ndarray, pairs: np.ndarray, shape,
         return []
     k0 = kb[keep].min()
     nk = kb[keep].max() - k0 + 1
-    # One vote per scene point and bin: a point matched to several pyramid copies counts once.
-    cell = np.unique(np.c_[pairs[keep, 1], kb[keep] - k0, iy[keep], ix[keep]], axis=0)
-    hist = np.zeros((nk + 2, gy, gx), np.float32)
-    np.add.at(hist, (cell[:, 1] + 1, cell[:, 2], cell[:, 3]), 1.0)
+    # One vote per scene point and bin: a point matched to several pyramid copies counts once
+    # (the distinct (point, bin) pairs as one int64 key each: cheaper than unique rows).
+    n_bins = (nk + 2) * gy * gx
+    bins = np.ravel_multi_index((kb[keep] - k0 + 1, iy[keep], ix[keep]), (nk + 2, gy, gx))
+    cell = np.unique(pairs[keep, 1].astype(np.int64) * n_bins + bins)
+    hist = np.bincount(cell % n_bins, minlength=n_bins).astype(np.float32).reshape(nk + 2, gy, gx)
     hist = hist[:-2] + hist[1:-1] + hist[2:]  # neighbouring sizes agree too
     score = np.empty_like(hist)
     for k in range(nk):  # sum over a window of about half the bin's radius
         win = max(1, int(round(0.5 * np.exp((k + k0 + 0.5) * _SIZE_BIN) / _CELL_PX))) | 1
         score[k] = cv2.boxFilter(hist[k], -1, (win, win), normalize=False,
                                  borderType=cv2.BORDER_CONSTANT)
-    return _peaks(score, k0, centre, radius, pairs, cfg)
+    most = cfg.vote_candidates if most is None else min(most, cfg.vote_candidates)
+    return _peaks(score, k0, centre, radius, pairs, cfg, most)
 
 
-def _peaks(score, k0, centre, radius, pairs, cfg: VisionConfig) -> list[Candidate]:
-    """The strongest vote peaks, each suppressing its neighbourhood, with their matches."""
-    score = score.copy()
+def _peaks(score, k0, centre, radius, pairs, cfg: VisionConfig, most: int) -> list[Candidate]:
+    """The ``most`` strongest vote peaks, each suppressing its neighbourhood, with their
+    matches."""
     out = []
-    while len(out) < cfg.vote_candidates:
+    while len(out) < most:
         k, iy, ix = np.unravel_index(np.argmax(score), score.shape)
         if score[k, iy, ix] < cfg.min_inliers:
             break

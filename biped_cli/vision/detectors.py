@@ -59,7 +59,8 @@ def features(detector, gray: np.ndarray, n_points: int, mask=None):
     kps, desc = detector.detectAndCompute(gray, mask)
     if desc is None or not kps:
         return np.zeros((0, 5), np.float32), None
-    order = np.argsort([-k.response for k in kps])[:n_points]  # SURF has no point limit
-    pts = np.array([[kps[i].pt[0], kps[i].pt[1], kps[i].size, kps[i].response, kps[i].angle]
-                    for i in order], np.float32)
-    return pts, desc[order]
+    # One pass over the keypoints (their attributes are slow to reach from Python), then the
+    # strongest first; float64 so the order is that of the responses as Python floats.
+    every = np.array([(*k.pt, k.size, k.response, k.angle) for k in kps], np.float64)
+    order = np.argsort(-every[:, 3])[:n_points]  # SURF has no point limit
+    return every[order].astype(np.float32), desc[order]

@@ -153,7 +153,7 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
     # The reference's own points first: a ball showing the reference's side verifies at the
     # first vote peak, and the synthesised views need not be matched at all.
     pairs = match(ref, desc, cfg, "own")
-    first = vote_candidates(ref, pts, pairs, gray.shape, cfg)[:1]
+    first = vote_candidates(ref, pts, pairs, gray.shape, cfg, 1)  # the first peak only
     for cand in first:
         found = verify(ref, pts, cand.pairs, gray, cfg, (1.2 * cand.radius_px,
                                                          3.4 * cand.radius_px))

@@ -52,8 +52,11 @@ def _match(descriptors: np.ndarray, detector: str, desc: np.ndarray, cfg: Vision
         idx = idx[:, :-1]
     else:
         ok = dist < cfg.distance_threshold * descriptor_scale(detector)
-    rows = np.nonzero(ok)[0]
-    return np.unique(np.c_[rows, idx[ok]], axis=0).reshape(-1, 2).astype(int)
+    # Sorted by reference, then scene index, as np.unique(axis=0) gives, on one int64 key
+    # (a row-wise unique sorts structured records: several times slower).
+    rows, cols = np.nonzero(ok)
+    key = np.unique(rows.astype(np.int64) * len(desc) + idx[rows, cols])
+    return np.c_[key // len(desc), key % len(desc)].astype(int)
 
 
 def ncc(ref: Reference, a: np.ndarray, gray: np.ndarray, view: int = 0) -> float:

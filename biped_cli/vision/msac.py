@@ -62,7 +62,7 @@ def _best_sample(src, dst, cfg: VisionConfig, size_range, ref_size, rng, n_min):
     and at cfg.max_iterations in any case.
     """
     k = len(src)
-    sh = np.c_[src, np.ones(k)].astype(np.float32)
+    sh, d32 = np.c_[src, np.ones(k)].astype(np.float32), dst.astype(np.float32)
     t2 = cfg.reprojection_px ** 2
     best, best_cost, drawn = None, np.inf, 0
     while drawn < cfg.max_iterations:
@@ -76,8 +76,9 @@ def _best_sample(src, dst, cfg: VisionConfig, size_range, ref_size, rng, n_min):
         ok &= plausible(models, cfg, size_range, ref_size)
         if ok.any():
             models = models[ok].astype(np.float32)
-            res2 = ((np.matmul(sh, models.transpose(0, 2, 1)) - dst.astype(np.float32)) ** 2
-                    ).sum(axis=2)  # (M, K)
+            r = np.matmul(sh, models.transpose(0, 2, 1)) - d32  # (M, K, 2)
+            r *= r
+            res2 = r[..., 0] + r[..., 1]  # (M, K); a numpy sum over an axis of 2 costs 4x
             cost = np.minimum(res2, t2).sum(axis=1)
             i = int(np.argmin(cost))
             if cost[i] < best_cost:
