@@ -64,3 +64,23 @@ def test_strongest_points_keeps_at_most_n(detected):
     pts = vision.strongest_points(frame, CFG)
     assert 0 < len(pts) <= CFG.frame_points
     assert (np.diff(pts[:, 3]) <= 0).all()  # strongest first
+
+
+def test_png_writer_writes_the_same_pixels_when_its_block_ends(tmp_path):
+    rng = np.random.default_rng(3)
+    images = {tmp_path / f"{k}.png": rng.integers(0, 256, (40 + k, 60, 3), dtype=np.uint8)
+              for k in range(5)}
+    with drawing.PngWriter(workers=2) as png:
+        for path, image in images.items():
+            png.add(path, image)
+        assert not list(tmp_path.iterdir())  # encoded on the workers, not yet written
+    for path, image in images.items():
+        assert np.array_equal(cv2.imread(str(path)), image)
+
+
+def test_png_writer_writes_nothing_after_an_error(tmp_path):
+    image = np.zeros((20, 20, 3), np.uint8)
+    with pytest.raises(KeyboardInterrupt), drawing.PngWriter() as png:
+        png.add(tmp_path / "a.png", image)
+        raise KeyboardInterrupt
+    assert not list(tmp_path.iterdir())

@@ -270,13 +270,14 @@ def _write_outputs(out_dir, reference, reference_img, scene_img, det, scene_poin
     """Every file of the sighting into a temporary folder that replaces ``out_dir`` whole."""
     scene_img, det, scene_points, g = _for_display(scene_img, det, scene_points, image_scale)
     summary["figure_scale"] = g  # figure px per scene px
-    ok, buf = cv2.imencode(".png", scene_img)
     try:
         out_dir.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OutputError(f"cannot write into {out_dir}: {exc.strerror or exc}") from None
-    with atomic_dir(out_dir) as tmp:
-        (tmp / "scene.png").write_bytes(buf.tobytes())
+    # The PNGs are encoded on worker threads while the next figure, the JSON and the
+    # workbook are made; they are written when the writer's block ends, before the rename.
+    with atomic_dir(out_dir) as tmp, drawing.PngWriter() as png:
+        png.add(tmp / "scene.png", scene_img)
         own = reference.view_of == 0 if reference.view_of is not None else slice(None)
         what = f"reference points ({len(reference.scales)} scales"
         if len(reference.views) > 1:
@@ -287,7 +288,7 @@ def _write_outputs(out_dir, reference, reference_img, scene_img, det, scene_poin
             vg, vm = reference.views[det.view]
             view = np.where(vm > 0, vg, 128).astype(np.uint8)
         drawing.draw_all(reference_img, scene_img, det, reference.keypoints[own], scene_points,
-                         tmp, what + ")", summary["scene_keypoints_are"], view)
+                         tmp, what + ")", summary["scene_keypoints_are"], view, png)
         (tmp / "detection.json").write_text(json.dumps(summary, indent=2) + "\n",
                                             encoding="utf-8")
         _write_xlsx(tmp / "Detection.xlsx", summary)
