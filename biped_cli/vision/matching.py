@@ -65,11 +65,17 @@ def ncc(ref: Reference, a: np.ndarray, gray: np.ndarray, view: int = 0) -> float
     h, w = gray.shape
     vg, vm = ref.views[view] if ref.views else (ref.gray, ref.mask)
     warped = cv2.warpAffine(vg, a, (w, h), flags=cv2.INTER_LINEAR)
-    m = cv2.warpAffine(vm, a, (w, h), flags=cv2.INTER_NEAREST) > 127
-    m = cv2.erode(m.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
+    m = cv2.warpAffine(vm, a, (w, h), flags=cv2.INTER_NEAREST)  # 0 or 255 (masks are)
+    # Only the object's box (and a pixel round it, for the erosion) is looked at: the same
+    # pixels in the same order as over the whole frame, for a fraction of the work.
+    bx, by, bw, bh = cv2.boundingRect(m)
+    if bw * bh < 30:
+        return -1.0
+    box = np.s_[max(by - 1, 0):by + bh + 1, max(bx - 1, 0):bx + bw + 1]
+    m = cv2.erode((m[box] > 127).astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
     if m.sum() < 30:
         return -1.0
-    x, y = warped[m].astype(np.float64), gray[m].astype(np.float64)
+    x, y = warped[box][m].astype(np.float64), gray[box][m].astype(np.float64)
     x, y = x - x.mean(), y - y.mean()
     den = np.sqrt((x * x).sum() * (y * y).sum())
     return float((x * y).sum() / den) if den > 0 else -1.0

@@ -62,7 +62,7 @@ def _best_sample(src, dst, cfg: VisionConfig, size_range, ref_size, rng, n_min):
     and at cfg.max_iterations in any case.
     """
     k = len(src)
-    sh, d32 = np.c_[src, np.ones(k)].astype(np.float32), dst.astype(np.float32)
+    sh, d32 = np.column_stack((src, np.ones(k))).astype(np.float32), dst.astype(np.float32)
     t2 = cfg.reprojection_px ** 2
     best, best_cost, drawn = None, np.inf, 0
     while drawn < cfg.max_iterations:
@@ -102,7 +102,7 @@ def fit_transform(src: np.ndarray, dst: np.ndarray, cfg: VisionConfig, size_rang
     best = _best_sample(src, dst, cfg, size_range, ref_size, rng, n_min)
     if best is None:
         return None, None
-    sh = np.c_[src, np.ones(k)]
+    sh = np.column_stack((src, np.ones(k)))
     t2 = cfg.reprojection_px ** 2
     for _ in range(3):  # refine on the inliers, as MSAC implementations do
         inl = ((sh @ best.T - dst) ** 2).sum(axis=1) < t2
