@@ -8,6 +8,7 @@ import pytest
 
 from biped_cli.config.vision import VisionConfig
 from biped_cli.experiments.detection import load_reference
+from biped_cli.outputs.pngs import PngWriter
 from biped_cli.sim import scene
 from biped_cli.vision import drawing
 from biped_cli.vision import features as vision
@@ -70,7 +71,7 @@ def test_png_writer_writes_the_same_pixels_when_its_block_ends(tmp_path):
     rng = np.random.default_rng(3)
     images = {tmp_path / f"{k}.png": rng.integers(0, 256, (40 + k, 60, 3), dtype=np.uint8)
               for k in range(5)}
-    with drawing.PngWriter(workers=2) as png:
+    with PngWriter(workers=2) as png:
         for path, image in images.items():
             png.add(path, image)
         assert not list(tmp_path.iterdir())  # encoded on the workers, not yet written
@@ -80,7 +81,7 @@ def test_png_writer_writes_the_same_pixels_when_its_block_ends(tmp_path):
 
 def test_png_writer_writes_nothing_after_an_error(tmp_path):
     image = np.zeros((20, 20, 3), np.uint8)
-    with pytest.raises(KeyboardInterrupt), drawing.PngWriter() as png:
+    with pytest.raises(KeyboardInterrupt), PngWriter() as png:
         png.add(tmp_path / "a.png", image)
         raise KeyboardInterrupt
     assert not list(tmp_path.iterdir())

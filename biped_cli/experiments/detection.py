@@ -29,6 +29,7 @@ from biped_cli.config.vision import VisionConfig
 from biped_cli.errors import ConfigError, NotFoundError, OutputError
 from biped_cli.experiments import detection_accuracy as vision_accuracy
 from biped_cli.experiments.detection_images import read_image, read_scene
+from biped_cli.outputs.pngs import PngWriter
 from biped_cli.outputs.sheets import add_sheet, workbook
 from biped_cli.sim import scene
 from biped_cli.vision import drawing, localization, ranging
@@ -276,7 +277,7 @@ def _write_outputs(out_dir, reference, reference_img, scene_img, det, scene_poin
         raise OutputError(f"cannot write into {out_dir}: {exc.strerror or exc}") from None
     # The PNGs are encoded on worker threads while the next figure, the JSON and the
     # workbook are made; they are written when the writer's block ends, before the rename.
-    with atomic_dir(out_dir) as tmp, drawing.PngWriter() as png:
+    with atomic_dir(out_dir) as tmp, PngWriter() as png:
         png.add(tmp / "scene.png", scene_img)
         own = reference.view_of == 0 if reference.view_of is not None else slice(None)
         what = f"reference points ({len(reference.scales)} scales"

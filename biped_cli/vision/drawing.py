@@ -2,14 +2,12 @@
 
 Drawing is kept apart from detection: every function here takes images and numbers that
 ``biped_cli.vision.features`` already produced, and writes one PNG atomically, at once or
-through a ``PngWriter``, which encodes the figures on worker threads while the next is drawn
-(a 6000x4000 photo's five figures, 9 Mpx, took 0.45 s to encode one after the other).
+through a writer given as ``png`` (``biped_cli.outputs.pngs.PngWriter``, which encodes the
+figures on worker threads while the next is drawn).
 """
 
 from __future__ import annotations
 
-import os
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import cv2
@@ -21,7 +19,7 @@ from biped_cli.errors import OutputError
 GREEN, RED, YELLOW, CYAN = (0, 200, 0), (0, 0, 230), (0, 220, 255), (255, 200, 0)
 # The "up" row filter alone: the same pixels, 15-20 % less encoding time than OpenCV's
 # default choice among all filters, and a file no larger (OpenCV >= 4.10; else the default).
-_PNG = [cv2.IMWRITE_PNG_FILTER, cv2.IMWRITE_PNG_FILTER_UP] \
+PNG_PARAMS = [cv2.IMWRITE_PNG_FILTER, cv2.IMWRITE_PNG_FILTER_UP] \
     if hasattr(cv2, "IMWRITE_PNG_FILTER_UP") else []
 
 
@@ -53,14 +51,16 @@ def _row(images: list[np.ndarray], gap: int = 6) -> np.ndarray:
     return out
 
 
-def _encode(path: Path, image: np.ndarray) -> np.ndarray:
-    ok, buf = cv2.imencode(".png", image, _PNG)
+def encode_png(path: Path, image: np.ndarray) -> np.ndarray:
+    """The PNG bytes of ``image`` (OutputError naming ``path`` if OpenCV cannot encode it)."""
+    ok, buf = cv2.imencode(".png", image, PNG_PARAMS)
     if not ok:
         raise OutputError(f"cannot encode {path.name} as PNG")
     return buf
 
 
-def _save(path: Path, buf: np.ndarray) -> Path:
+def save_png(path: Path, buf: np.ndarray) -> Path:
+    """Write encoded PNG bytes to ``path`` atomically."""
     try:
         with atomic_path(path) as tmp:
             tmp.write_bytes(buf.tobytes())
@@ -69,36 +69,10 @@ def _save(path: Path, buf: np.ndarray) -> Path:
     return path
 
 
-class PngWriter:
-    """PNG files encoded on worker threads as they are handed over (OpenCV lets go of the
-    GIL while it encodes), and written, each atomically, by this thread when the ``with``
-    block ends without an error; after an error nothing is written."""
-
-    def __init__(self, workers: int | None = None):
-        self._pool = ThreadPoolExecutor(max_workers=workers or min(4, os.cpu_count() or 1))
-        self._jobs: list = []
-
-    def add(self, path: Path, image: np.ndarray) -> Path:
-        """Start encoding ``image`` for ``path``; the path."""
-        path = Path(path)
-        self._jobs.append((path, self._pool.submit(_encode, path, image)))
-        return path
-
-    def __enter__(self) -> PngWriter:
-        return self
-
-    def __exit__(self, kind, error, trace) -> None:
-        try:
-            if kind is None:
-                for path, job in self._jobs:
-                    _save(path, job.result())
-        finally:  # every started encode ends before the caller removes its folder
-            self._pool.shutdown(wait=True, cancel_futures=True)
-
-
-def _write(path: Path, image: np.ndarray, png: PngWriter | None = None) -> Path:
+def _write(path: Path, image: np.ndarray, png=None) -> Path:
+    """Write the figure now, or hand it to ``png`` (an ``outputs.pngs.PngWriter``)."""
     path = Path(path)
-    return _save(path, _encode(path, image)) if png is None else png.add(path, image)
+    return save_png(path, encode_png(path, image)) if png is None else png.add(path, image)
 
 
 def _points(image: np.ndarray, keypoints: np.ndarray) -> np.ndarray:
@@ -118,7 +92,7 @@ def points_title(n: int, what: str) -> str:
 
 
 def draw_strongest_points(image: np.ndarray, keypoints: np.ndarray, path: Path, what: str,
-                          points_what: str, png: PngWriter | None = None) -> Path:
+                          points_what: str, png=None) -> Path:
     """Figs 9.8 / 9.9: the colour image, its gray version and every keypoint given."""
     panels = [_titled(_bgr(image), f"{what} (colour)"), _titled(_gray3(image), f"{what} (gray)"),
               _titled(_points(image, keypoints), points_title(len(keypoints), points_what))]
@@ -142,7 +116,7 @@ def _montage(reference: np.ndarray, scene: np.ndarray, ref_pts: np.ndarray,
 
 
 def draw_matches(reference: np.ndarray, scene: np.ndarray, detection, path: Path,
-                 png: PngWriter | None = None) -> Path:
+                 png=None) -> Path:
     """Fig 9.10: putative matches with outliers (red) above, inliers only below."""
     m = detection.matches
     rp = detection.reference_keypoints[m[:, 0], :2]
@@ -165,7 +139,7 @@ def _outline(image: np.ndarray, detection) -> np.ndarray:
     return out
 
 
-def draw_detected(scene: np.ndarray, detection, path: Path, png: PngWriter | None = None) -> Path:
+def draw_detected(scene: np.ndarray, detection, path: Path, png=None) -> Path:
     """Fig 9.11: the reference outline mapped into the scene, on gray and colour images."""
     panels = [_titled(_outline(_gray3(scene), detection), "detected ball (gray)"),
               _titled(_outline(_bgr(scene), detection), "detected ball (colour)")]
@@ -176,7 +150,7 @@ def draw_all(reference: np.ndarray, scene: np.ndarray, detection,
              reference_keypoints: np.ndarray, scene_keypoints: np.ndarray, out_dir: Path,
              reference_what: str = "reference points", scene_what: str = "scene points",
              matched_view: np.ndarray | None = None,
-             png: PngWriter | None = None) -> dict[str, Path]:
+             png=None) -> dict[str, Path]:
     """Write every figure into out_dir; the match figures only when there is a detection.
 
     The point figures show exactly the points given, titled with their count. Fig 9.10
