@@ -70,7 +70,7 @@ def _case(code: int, message: str, *args: str) -> tuple[tuple[str, ...], int, st
 
 
 BALL = ("--ball", "1.5", "0")  # a ball the walk could reach: the case is about the other input
-UNPARSABLE_INT = "Input should be a valid integer"
+UNPARSABLE_INT = "is not a valid int range"  # typer < 0.29 (pyproject): click's IntRange
 NOT_FINITE = "must be finite numbers, got"
 NOT_STORE = "is not a biped lookup store (file is not a database)"
 NOT_FILE = "is not a regular file"
@@ -129,22 +129,22 @@ CASES = [
     _case(2, "Invalid value for '--ball'",
           "learn", "--joint", "hip", "--strides", "3", "--scenario", "auto", "--ball", "1", "x"),
     # bad numbers: NaN, inf, negative, huge, non-numeric
-    _case(2, "'--strides' / '-n': Input should be greater than or equal to 1",
+    _case(2, "'--strides' / '-n': 0 is not in the range x>=1",
           "learn", "--joint", "hip", "--strides", "0"),
-    _case(2, "'--strides' / '-n': Input should be greater than or equal to 1",
+    _case(2, "'--strides' / '-n': -5 is not in the range x>=1",
           "learn", "--joint", "hip", "--strides", "-5"),
     _case(2, UNPARSABLE_INT, "learn", "--joint", "hip", "--strides", "three"),
     _case(2, UNPARSABLE_INT, "learn", "--joint", "hip", "--strides", "1e309"),
     _case(2, "--strides 99999999999999999999999 is over the limit of 1000000",
           "learn", "--joint", "hip", "--strides", "99999999999999999999999"),
-    _case(2, "'--seed': Input should be greater than or equal to 0", "learn", *HIP, "--seed", "-1"),
+    _case(2, "'--seed': -1 is not in the range x>=0", "learn", *HIP, "--seed", "-1"),
     _case(2, "run.seed is out of range, got 99999999999999999999",
           "learn", *HIP, "--seed", "99999999999999999999"),
     _case(2, f"'--ball': {NOT_FINITE} (nan, 0.0)", "learn", *HIP, "--ball", "nan", "0"),
     _case(2, f"'--rotation': {NOT_FINITE} inf", "learn", *HIP, "--rotation", "inf"),
-    _case(2, "'--table-strides': Input should be greater than or equal to 1",
+    _case(2, "'--table-strides': 0 is not in the range x>=1",
           "execute", *HIP, "--table-strides", "0"),
-    _case(2, f"'--seed': {UNPARSABLE_INT}", "execute", *HIP, "--seed", "nan"),
+    _case(2, f"'--seed': 'nan' {UNPARSABLE_INT}", "execute", *HIP, "--seed", "nan"),
     _case(2, f"'--ball': {NOT_FINITE} (nan, 0.0)", "detect", "--ball", "nan", "0"),
     _case(2, f"'--ball': {NOT_FINITE} (-inf, 0.0)", "detect", "--ball", "-inf", "0"),
     _case(2, f"'--rotation': {NOT_FINITE} nan", "detect", "--rotation", "nan"),
@@ -152,18 +152,18 @@ CASES = [
           "detect", "--camera-height", "-1", "--camera-pitch", "10"),
     _case(2, f"'--camera-height': {NOT_FINITE} nan",
           "detect", "--camera-height", "nan", "--camera-pitch", "10"),
-    _case(2, "'--seeds': Input should be greater than or equal to 1",
+    _case(2, "'--seeds': 0 is not in the range x>=1",
           "reproduce", "--seeds", "0", "--backend", "grid"),
-    _case(2, "'--jobs': Input should be greater than or equal to 1",
+    _case(2, "'--jobs': 0 is not in the range x>=1",
           "reproduce", "--jobs", "0", "--backend", "grid"),
-    _case(2, f"'--seeds': {UNPARSABLE_INT}", "reproduce", "--seeds", "nan", "--backend", "grid"),
-    _case(2, "'--forgetting-seeds': Input should be greater than or equal to 1",
+    _case(2, f"'--seeds': 'nan' {UNPARSABLE_INT}", "reproduce", "--seeds", "nan", "--backend", "grid"),
+    _case(2, "'--forgetting-seeds': -2 is not in the range x>=1",
           "reproduce", "--forgetting-seeds", "-2", "--backend", "grid"),
     _case(2, f"'--ball': {NOT_FINITE} (inf, 0.0)", "walk", "--robot", "thesis10",
           "--ball", "inf", "0"),
     _case(2, f"'--ball': {NOT_FINITE} (1.0, nan)", "walk", "--robot", "thesis10",
           "--ball", "1.0", "nan"),
-    _case(2, "'--seed': Input should be greater than or equal to 0",
+    _case(2, "'--seed': -4 is not in the range x>=0",
           "walk", "--robot", "thesis10", "--seed", "-4", *BALL),
     # bad names
     _case(2, "unknown joint 'elbow'; choose one of hip, knee, ankle or all",
