@@ -123,6 +123,8 @@ vision:
   trusted_ncc: 0.85  # the fitted centre is kept, not refined on the outline, when the warped reference correlates at least this well (the scene shows the reference's side) [measured]
   measure_outline: true  # measure the ball's radius on its outline (sub-pixel) rather than take the fitted transform's scale, which perspective makes a few % small (ranging by size needs it) [measured, docs/vision.md]
   outline_radius_tolerance: 0.15  # the outline's radius is kept only within this fraction of the transform's (else clutter won) [measured]
+  outline_min_radius: 0.97  # the outline refinement's smallest radius searched (before its fine steps of a few %), in the transform's radii divided by its anisotropy (0.85: before): the transform's radius is at most 10 % small for 9 balls in 10, and a smaller circle fits the lit panels of a shaded ball whose dark side is lost in the ground [measured, tune part only (docs/vision.md)]
+  placer_min_radius: 0.97  # the learned placer's smallest circle radius searched (before its fine step of 4 %), in the transform's radii (0.85: before; see outline_min_radius) [measured, tune part only (docs/vision.md)]
   outline_search: 0.8  # outline search window half-size, in ball radii [measured]
   ranging: camera  # how the ball's position is found from its detection: camera (the camera model alone: the ball's apparent size and the ray through its centre against the ground, at the estimated camera pose) or depth (the renderer's depth buffer: an idealised, noise-free depth sensor a monocular robot does not have) [issue 19; thesis 4.6, 5.3]
   ranging_cues: both  # camera ranging cues: both (inverse-variance mean), size (apparent radius only) or ground (ray against the ground only) [measured, docs/vision.md]

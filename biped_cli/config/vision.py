@@ -185,6 +185,21 @@ class VisionConfig:
     outline_radius_tolerance: float = _f(0.15, "the outline's radius is kept only within this "
                                          "fraction of the transform's (else clutter won)",
                                          "measured")
+    outline_min_radius: float = ranged(0.97, "the outline refinement's smallest radius "
+                                       "searched (before its fine steps of a few %), in "
+                                       "the transform's radii divided by its anisotropy "
+                                       "(0.85: before): the transform's radius is at most "
+                                       "10 % small for 9 balls in 10, and a "
+                                       "smaller circle fits the lit panels of a shaded "
+                                       "ball whose dark side is lost in the ground",
+                                       "measured, tune part only (docs/vision.md)",
+                                       lo=0.5, hi=1.1)
+    placer_min_radius: float = ranged(0.97, "the learned placer's smallest circle radius "
+                                      "searched (before its fine step of 4 %), in the "
+                                      "transform's radii (0.85: before; see "
+                                      "outline_min_radius)",
+                                      "measured, tune part only (docs/vision.md)",
+                                      lo=0.5, hi=1.1)
     outline_search: float = _f(0.8, "outline search window half-size, in ball radii",
                                "measured")
     ranging: str = _f("camera", "how the ball's position is found from its detection: camera "

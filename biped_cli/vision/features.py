@@ -286,7 +286,8 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
         inl = found["pairs"][found["inliers"]]
         focal = 0.5 * gray.shape[0] / np.tan(np.radians(cfg.fov_deg) / 2.0)
         spread = float(np.sqrt(sv[0] / sv[1]))
-        rr, inside = (0.85 / spread, 1.15 * spread), found["pts"][inl[:, 1], :2]
+        rr = (cfg.outline_min_radius / spread, 1.15 * spread)
+        inside = found["pts"][inl[:, 1], :2]
         fitted = (np.asarray(centre), radius)
         refined, frame = None, as_bgr(scene_bgr, "scene")
         # The colour model about the fit, learnt once for the outline and the learned placer
@@ -328,4 +329,4 @@ def _learned(fitted, placed, inside, frame, f: float, cfg: VisionConfig, got, qu
     if placer is None:
         return None
     return replace_centre(placer, frame, f, fitted, placed, inside, cfg.outline_search,
-                          cfg.placer_margin, got, quality)
+                          cfg.placer_margin, got, quality, (cfg.placer_min_radius, 1.15))

@@ -221,19 +221,21 @@ def circle_maps(frame_bgr: np.ndarray, f: float, centre, radius: float, inside, 
 
 
 def replace_centre(placer: Placer, frame_bgr: np.ndarray, f: float, fitted, placed,
-                   inside, window: float, margin: float, got=None, quality=(0.0, 0)):
+                   inside, window: float, margin: float, got=None, quality=(0.0, 0),
+                   radius_range=(0.85, 1.15)):
     """The learned placer's circle (centre, radius, work px) when it scores ``margin`` logits
     above the circle already placed, else None.
 
     fitted and placed are (centre, radius) in work px: the transform's (the search window is
     about it, as in training) and the outline's; got as for ``circle_maps``; quality: the
-    fit's correlation and view (a fit-aware placer reads them)."""
+    fit's correlation and view (a fit-aware placer reads them); radius_range: the radii
+    searched, in the fitted radius (``vision.placer_min_radius`` sets its floor)."""
     got = circle_maps(frame_bgr, f, fitted[0], fitted[1], inside, got)
     if got is None:
         return None
     m, to_map, from_map, s = got
     fit = (to_map(fitted[0]), fitted[1] * s) + tuple(quality)
-    best = search(placer, m, fit[0], fit[1], window,
+    best = search(placer, m, fit[0], fit[1], window, radius_range,
                   inside=None if inside is None else to_map(inside), fit=fit)
     if best is None:
         return None
