@@ -49,3 +49,25 @@ def test_the_floors_are_checked():
     for name in ("outline_min_radius", "placer_min_radius"):
         for bad in (0.2, 1.3):
             assert f"vision.{name}" in " ".join(replace(cfg, **{name: bad}).validate())
+
+
+def test_detect_passes_the_floors_to_the_outline_and_the_placer(monkeypatch, small_disc):
+    """features._place hands outline_min_radius (over the fit's anisotropy) to the colour
+    outline and placer_min_radius to the placer."""
+    from biped_cli.vision import features
+
+    seen = {}
+
+    def record(name, at):
+        return lambda *a, **k: seen.update({name: a[at]})  # and place nothing (None)
+
+    monkeypatch.setattr(features, "refine_on_colour", record("outline", 5))
+    monkeypatch.setattr(features, "replace_centre", record("placer", 10))
+    found = {"pairs": np.zeros((3, 2), int), "inliers": np.ones(3, bool), "ncc": 0.7,
+             "pts": np.tile([160.0, 120.0, 1.0, 0.0, 0.0], (3, 1))}
+    cfg = replace(VisionConfig(), outline_min_radius=0.9, placer_min_radius=0.8)
+    sv = np.array([1.1, 1.1 / 1.21])  # anisotropy sqrt(1.21) = 1.1
+    gray = small_disc[..., 1].copy()
+    features._place(found, FITTED[0], FITTED[1], sv, gray, small_disc, 1.0, cfg)
+    assert np.allclose(seen["outline"], (0.9 / 1.1, 1.15 * 1.1))
+    assert np.allclose(seen["placer"], (0.8, 1.15))

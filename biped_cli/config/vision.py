@@ -169,7 +169,8 @@ class VisionConfig:
                                "only with the right centre and radius, reading the transform's "
                                "fit too; data/ball_placer_fit.npz, with placer_margin 1: more "
                                "balls of the set, but it loses a near ball in the free walk's "
-                               "report grid, so not the default)",
+                               "report grid, so not the default; set outline_min_radius and "
+                               "placer_min_radius to 0.85 with it: it knows the radius)",
                                "measured, tune part only (docs/vision.md)",
                                choices=("fit", "first"))
     placer_margin: float = _f(3.0, "the learned placer's best circle replaces the outline's "
