@@ -155,6 +155,11 @@ class VisionConfig:
                           "rim on a ball-vs-ground colour model learnt around the detection) "
                           "or grey (grey-level edges); colour falls back to grey",
                           "measured, docs/vision.md")
+    outline_ellipse: bool = _f(True, "the colour outline is the ellipse a sphere makes off the "
+                               "optical axis, as the grey outline is (false: a circle, as "
+                               "before): at the frame's corner a ball is elongated by up to "
+                               "~1.2 at a 60 deg field of view, and a circle fitted to one cut "
+                               "by the frame grew out of the frame", "measured, docs/vision.md")
     disc_fallback_ncc: float = _f(0.82, "when the colour outline's edges give no outline, "
                                   "a fit correlating under this takes the disc of the most "
                                   "ball-like colour instead (a fit correlating better is "

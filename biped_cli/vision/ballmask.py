@@ -21,7 +21,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from biped_cli.vision.silhouette import refine_centre
+from biped_cli.vision.silhouette import off_axis, refine_centre
 
 _WORK_RADIUS_PX = 24.0  # the crop is scaled so the ball's radius is this many px
 _INNER = 0.45  # ball sample: within this many radii of the (possibly off) centre
@@ -147,7 +147,7 @@ def mapped(frame_bgr: np.ndarray, f: float, centre_px, radius_px: float, inside_
 
 def refine_on_colour(frame_bgr: np.ndarray, f: float, centre_px, radius_px: float,
                      search: float, radius_range, inside_px=None, disc_fallback: bool = False,
-                     got=None):
+                     got=None, focal_px: float | None = None):
     """Centre and radius (work px) of the outline on the ball-probability map, or None.
 
     The outline is searched on the map's edges; with ``disc_fallback``, when no edge outline
@@ -156,7 +156,9 @@ def refine_on_colour(frame_bgr: np.ndarray, f: float, centre_px, radius_px: floa
 
     frame_bgr is the frame at its own size and f the work pixels per frame pixel; centre_px,
     radius_px and inside_px (the matched points) are in work pixels, as is the answer. got:
-    ``work_map`` of these, when the caller has it already.
+    ``work_map`` of these, when the caller has it already. With focal_px (work px) the
+    outline is the ellipse a sphere makes off the optical axis (a ball near the frame's
+    corner is elongated by up to ~1.2 at a 60° field of view), else a circle.
     """
     got = mapped(frame_bgr, f, centre_px, radius_px, inside_px, got)
     if got is None:
@@ -164,14 +166,17 @@ def refine_on_colour(frame_bgr: np.ndarray, f: float, centre_px, radius_px: floa
     prob, s, (x0, y0), to_crop = got
     inside = None if inside_px is None else to_crop(inside_px)
     c0, r0 = to_crop(centre_px), radius_px / f * s
+    # the map is a scaled crop: the ellipse's shape comes from the work frame's geometry
+    outline = None if not focal_px else off_axis(
+        centre_px, (frame_bgr.shape[0] * f, frame_bgr.shape[1] * f), focal_px)
     refined = refine_centre(prob, c0, r0, search, None, radius_range=radius_range,
-                            inside_px=inside)
+                            inside_px=inside, outline=outline)
     if refined is None and disc_fallback:
         disc = fit_disc(prob, c0, r0, search, radius_range, inside)
         if disc is not None and disc[2] >= _MIN_DISC:  # the edge search, narrowed, from it
             refined = refine_centre(prob, disc[0], disc[1], 0.25, None,
                                     radius_range=(0.9, 1.1), inside_px=inside,
-                                    min_contrast=1.0) or disc[:2]
+                                    min_contrast=1.0, outline=outline) or disc[:2]
     if refined is None:
         return None
     (u, v), r = refined

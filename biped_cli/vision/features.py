@@ -297,7 +297,7 @@ def _place(found: dict, centre, radius: float, sv, gray, scene_bgr, f: float,
         if cfg.outline_cue == "colour":
             refined = refine_on_colour(frame, f, centre, radius, cfg.outline_search, rr, inside,
                                        disc_fallback=found["ncc"] < cfg.disc_fallback_ncc,
-                                       got=got)
+                                       got=got, focal_px=focal if cfg.outline_ellipse else None)
             placed = "colour outline"
         if refined is None:
             refined = refine_centre(gray, centre, radius, cfg.outline_search, focal,

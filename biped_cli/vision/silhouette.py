@@ -54,26 +54,37 @@ def _scores(gx, gy, centres: np.ndarray, radii: np.ndarray, shape) -> np.ndarray
     return score.reshape(len(centres), len(radii))
 
 
+def off_axis(centre_px, shape_hw, focal_px: float) -> tuple[float, tuple[float, float]]:
+    """The outline ellipse of a sphere centred at centre_px in an image of shape_hw (the
+    principal point at its centre): its elongation (1 on the optical axis) and the unit
+    direction (u, v) it is elongated along, away from the axis."""
+    off = np.array([centre_px[0] - shape_hw[1] / 2.0, centre_px[1] - shape_hw[0] / 2.0])
+    rho = float(np.hypot(*off))
+    if rho <= 1e-6:
+        return 1.0, (1.0, 0.0)
+    return float(np.hypot(rho, focal_px) / focal_px), (float(off[0] / rho), float(off[1] / rho))
+
+
 def refine_centre(gray: np.ndarray, centre_px, radius_px: float, search: float = 0.8,
                   focal_px: float | None = None, min_contrast: float = 2.0,
-                  radius_range: tuple[float, float] = (0.84, 1.16), inside_px=None):
+                  radius_range: tuple[float, float] = (0.84, 1.16), inside_px=None,
+                  outline=None):
     """Centre (u, v) and radius (px, across the line of sight) of the ball outline near an
     estimate, or None.
 
     search is the window half-size in radii; radius_range bounds the radius, as multiples of
     radius_px. With focal_px (and the principal point at the
     image centre) the outline is the ellipse a sphere makes off the optical axis, else a
-    circle. inside_px (N, 2), the matched points on the ball, must lie within the outline:
-    in a cluttered scene the strongest round edge nearby may be another object's. None when no
-    outline stands out (edge strength under min_contrast times the window's median gradient).
+    circle; ``outline`` (elongation, direction), from ``off_axis``, gives that ellipse for
+    an image that is a crop of the frame. inside_px (N, 2), the matched points on the ball,
+    must lie within the outline: in a cluttered scene the strongest round edge nearby may be
+    another object's. None when no outline stands out (edge strength under min_contrast
+    times the window's median gradient).
     """
     h, w = gray.shape
-    off = np.array([centre_px[0] - w / 2.0, centre_px[1] - h / 2.0])
-    rho = float(np.hypot(*off))
-    if focal_px and rho > 1e-6:
-        shape = _outline_shape(float(np.hypot(rho, focal_px) / focal_px), off / rho)
-    else:
-        shape = _outline_shape(1.0, (1.0, 0.0))
+    if outline is None and focal_px:
+        outline = off_axis(centre_px, gray.shape, focal_px)
+    shape = _outline_shape(*(outline or (1.0, (1.0, 0.0))))
     s = _WORK_RADIUS_PX / max(radius_px, 1.0)
     half = (1.0 + search) * radius_px * 1.25 + 3
     x0, y0 = int(max(0, centre_px[0] - half)), int(max(0, centre_px[1] - half))
