@@ -155,11 +155,13 @@ class VisionConfig:
                           "rim on a ball-vs-ground colour model learnt around the detection) "
                           "or grey (grey-level edges); colour falls back to grey",
                           "measured, docs/vision.md")
-    outline_ellipse: bool = _f(True, "the colour outline is the ellipse a sphere makes off the "
-                               "optical axis, as the grey outline is (false: a circle, as "
-                               "before): at the frame's corner a ball is elongated by up to "
-                               "~1.2 at a 60 deg field of view, and a circle fitted to one cut "
-                               "by the frame grew out of the frame", "measured, docs/vision.md")
+    outline_ellipse: bool = _f(False, "fit the colour outline as the ellipse a sphere makes "
+                               "off the optical axis, as the grey outline is, not a circle: at "
+                               "the frame's corner a ball is elongated by up to ~1.2 at a 60 "
+                               "deg field of view, and a circle fitted to one cut by the frame "
+                               "grows out of it (true places that ball right, but then the "
+                               "free walk's report grid loses it: the walker drops a ball cut "
+                               "by the frame; so not the default)", "measured, docs/vision.md")
     disc_fallback_ncc: float = _f(0.82, "when the colour outline's edges give no outline, "
                                   "a fit correlating under this takes the disc of the most "
                                   "ball-like colour instead (a fit correlating better is "
@@ -174,8 +176,8 @@ class VisionConfig:
                                "only with the right centre and radius, reading the transform's "
                                "fit too; data/ball_placer_fit.npz, with placer_margin 1: more "
                                "balls of the set, but it loses a near ball in the free walk's "
-                               "report grid, so not the default; set outline_min_radius and "
-                               "placer_min_radius to 0.85 with it: it knows the radius)",
+                               "report grid, so not the default; keep outline_min_radius and "
+                               "placer_min_radius at 0.85 with it: it knows the radius)",
                                "measured, tune part only (docs/vision.md)",
                                choices=("fit", "first"))
     placer_margin: float = _f(3.0, "the learned placer's best circle replaces the outline's "
@@ -191,21 +193,19 @@ class VisionConfig:
     outline_radius_tolerance: float = _f(0.15, "the outline's radius is kept only within this "
                                          "fraction of the transform's (else clutter won)",
                                          "measured")
-    outline_min_radius: float = ranged(0.97, "the outline refinement's smallest radius "
+    outline_min_radius: float = ranged(0.85, "the outline refinement's smallest radius "
                                        "searched (before its fine steps of a few %), in "
-                                       "the transform's radii divided by its anisotropy "
-                                       "(0.85: before): the transform's radius is at most "
-                                       "10 % small for 9 balls in 10, and a "
-                                       "smaller circle fits the lit panels of a shaded "
-                                       "ball whose dark side is lost in the ground",
-                                       "measured, tune part only (docs/vision.md)",
+                                       "the transform's radii divided by its anisotropy: "
+                                       "0.97 places more 3-D balls on dark ground (a "
+                                       "smaller circle fits their lit panels; held out 751 "
+                                       "-> 758/800 with placer_min_radius 0.97) but makes "
+                                       "a near tumbled rendered ball's radius 22 % large, "
+                                       "so not the default", "measured (docs/vision.md)",
                                        lo=0.5, hi=1.1)
-    placer_min_radius: float = ranged(0.97, "the learned placer's smallest circle radius "
+    placer_min_radius: float = ranged(0.85, "the learned placer's smallest circle radius "
                                       "searched (before its fine step of 4 %), in the "
-                                      "transform's radii (0.85: before; see "
-                                      "outline_min_radius)",
-                                      "measured, tune part only (docs/vision.md)",
-                                      lo=0.5, hi=1.1)
+                                      "transform's radii (see outline_min_radius)",
+                                      "measured (docs/vision.md)", lo=0.5, hi=1.1)
     outline_search: float = _f(0.8, "outline search window half-size, in ball radii",
                                "measured")
     ranging: str = _f("camera", "how the ball's position is found from its detection: camera "
