@@ -226,6 +226,7 @@ free:
   stand_s: 1.0  # lower into the walking height on both feet first (s) [our choice (measured, benchmarks/free_walk.py)]
   settle_s: 1.0  # stand still after the last step before the stop is scored (s) [our choice (measured, benchmarks/free_walk.py)]
   stop_aim_m: 0.175  # the gap (m) the stop aims for: toe to the ball's surface [the middle of walk.stop_band_m]
+  look_cut_max_radii: 0.0  # how far (ball radii) the ball's outline may run past the frame's edge and its look still count (0: wholly inside) [our choice (measured, benchmarks/free_walk.py)]
   search_turn_deg: 60.0  # ball not in view: turn in place by this much between looks (deg), at most one full turn [our choice (measured, benchmarks/free_walk.py)]
   imu_noise_deg: 0.2  # IMU attitude noise, one sigma per reading (deg) [typical MEMS IMU with attitude filter]
   imu_bias_deg: 0.3  # IMU attitude bias, one sigma, drawn once per walk (deg) [typical MEMS IMU]

@@ -56,11 +56,12 @@ class FreeLook:
                 "range_error_m": None if err is None else round(err, 4)}
 
 
-def _whole(centre_px, radius_px: float, cfg) -> bool:
-    """Whether a ball's image lies wholly inside the frame."""
+def _whole(centre_px, radius_px: float, cfg, cut_radii: float = 0.0) -> bool:
+    """Whether a ball's image lies inside the frame, its outline past an edge by at most
+    ``cut_radii`` of its radius (``free.look_cut_max_radii``)."""
     u, v = centre_px
-    return (radius_px <= u <= cfg.image_width - radius_px
-            and radius_px <= v <= cfg.image_height - radius_px)
+    r = radius_px * (1.0 - cut_radii)
+    return r <= u <= cfg.image_width - r and r <= v <= cfg.image_height - r
 
 
 class FreeEyes(LiveCamera):
@@ -68,6 +69,7 @@ class FreeEyes(LiveCamera):
 
     def __init__(self, config: Config, world: FreeWorld, reference_bgr: np.ndarray) -> None:
         self.world = world
+        self.cut_radii = config.free.look_cut_max_radii
         self._open_camera(config, reference_bgr)
         eye, fwd, up = world.camera_pose()
         pos, rot, _, _ = world.base_state()
@@ -97,7 +99,7 @@ class FreeEyes(LiveCamera):
         guess = None if guess_xy is None else (*map(float, guess_xy), cfg.ball_radius_m)
         seen = self.sight(cfg, truth, (eye, fwd, up), self.window(cfg, view, proj, guess))
         est, found = None, seen.centre_px is not None
-        if found and not _whole(seen.centre_px, seen.radius_px, cfg):
+        if found and not _whole(seen.centre_px, seen.radius_px, cfg, self.cut_radii):
             found = False  # a ball cut by the frame's edge: its centre is not where it seems
         rng = None if not found else ranging.range_ball(
             seen.centre_px, seen.radius_px, view, proj, cfg.image_width, cfg.image_height, cfg,
