@@ -11,8 +11,8 @@ from biped_cli.locomotion.freeeyes import _whole
 FRAME = SimpleNamespace(image_width=320, image_height=240)
 
 
-def test_the_default_counts_only_a_ball_wholly_inside():
-    assert resolve(None, {}).free.look_cut_max_radii == 0.0
+def test_zero_counts_only_a_ball_wholly_inside():
+    assert resolve(None, {}).free.look_cut_max_radii == 0.15  # the default, with the fit placer
     assert _whole((160.0, 120.0), 25.0, FRAME)
     assert _whole((160.0, 215.0), 25.0, FRAME)  # touching the bottom edge
     assert not _whole((160.0, 215.8), 25.4, FRAME)  # 1.2 px past it

@@ -76,9 +76,10 @@ class FreeWalkConfig:
                          lo=0.2, hi=5.0)
     stop_aim_m: float = _f(0.175, "the gap (m) the stop aims for: toe to the ball's surface",
                            "the middle of walk.stop_band_m", lo=0.0, hi=1.0)
-    look_cut_max_radii: float = _f(0.0, "how far (ball radii) the ball's outline may run past "
+    look_cut_max_radii: float = _f(0.15, "how far (ball radii) the ball's outline may run past "
                                    "the frame's edge and its look still count (0: wholly "
-                                   "inside)", lo=0.0, hi=0.5)
+                                   "inside; the fit placer's circle on a near ball at the "
+                                   "frame's foot runs 1-2 px past it)", lo=0.0, hi=0.5)
     search_turn_deg: float = _f(60.0, "ball not in view: turn in place by this much between "
                                 "looks (deg), at most one full turn", lo=10.0, hi=90.0)
     imu_noise_deg: float = _f(0.2, "IMU attitude noise, one sigma per reading (deg)",

@@ -171,18 +171,19 @@ class VisionConfig:
                               "part of the ball set (vision/placer.py) scores circles about "
                               "the fit and may move the centre (see placer_margin)",
                               "measured, docs/vision.md")
-    placer_model: str = ranged("first", "the learned placer's network: first (centre-only "
+    placer_model: str = ranged("fit", "the learned placer's network: first (centre-only "
                                "labels; data/ball_placer.npz) or fit (circles labelled ball "
                                "only with the right centre and radius, reading the transform's "
                                "fit too; data/ball_placer_fit.npz, with placer_margin 1: more "
-                               "balls of the set, but it loses a near ball in the free walk's "
-                               "report grid, so not the default; keep outline_min_radius and "
+                               "balls of the set; the free walker then needs "
+                               "free.look_cut_max_radii 0.15 for a near ball its circle puts "
+                               "past the frame's edge; keep outline_min_radius and "
                                "placer_min_radius at 0.85 with it: it knows the radius)",
                                "measured, tune part only (docs/vision.md)",
                                choices=("fit", "first"))
-    placer_margin: float = _f(3.0, "the learned placer's best circle replaces the outline's "
+    placer_margin: float = _f(1.0, "the learned placer's best circle replaces the outline's "
                               "only when it scores this many logits higher (1 for the fit "
-                              "model)", "measured, tune part only (docs/vision.md)")
+                              "model, 3 for the first)", "measured, tune part only (docs/vision.md)")
     trusted_ncc: float = _f(0.85, "the fitted centre is kept, not refined on the outline, when "
                             "the warped reference correlates at least this well (the scene "
                             "shows the reference's side)", "measured")
