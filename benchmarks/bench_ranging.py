@@ -75,32 +75,39 @@ def _pose(eye, yaw, pitch, roll=0.0) -> scene.CameraPose:
 
 def walk_pose_errors(n_walks: int) -> np.ndarray:
     """(K, 4) [dz m, dyaw, dpitch, droll rad] of estimated minus true camera pose at every
-    look of n_walks real walks (guided, then free, alternating)."""
+    look of n_walks real walks (the guided thesis10 walk, then the free biped12 walk,
+    alternating)."""
     from biped_cli.experiments.walk import WalkRequest, run_walk
-    from biped_cli.locomotion import eyes
+    from biped_cli.locomotion import eyes, freeeyes
 
-    looks = []
-    original = eyes.Eyes.look
+    looks = []  # (estimated, true) camera poses
+    guided, free = eyes.Eyes.look, freeeyes.FreeEyes.look
 
-    def recording(self, *args, **kwargs):
-        out = original(self, *args, **kwargs)
-        looks.append(out)
+    def guided_look(self, *args, **kwargs):
+        out = guided(self, *args, **kwargs)
+        looks.append((out.camera_est, out.camera_true))
         return out
 
-    eyes.Eyes.look = recording
+    def free_look(self, t_s, torso_pos, torso_rot, guess_xy):
+        est = self.estimated_camera(torso_pos, torso_rot)  # what the look ranges from
+        true = scene.CameraPose(*(tuple(map(float, v)) for v in self.world.camera_pose()),
+                                "true")
+        looks.append((est, true))
+        return free(self, t_s, torso_pos, torso_rot, guess_xy)
+
+    eyes.Eyes.look, freeeyes.FreeEyes.look = guided_look, free_look
     try:
         for k in range(n_walks):
-            cfg = resolve(None)
-            cfg = replace(cfg, walk=replace(cfg.walk, guide="sagittal" if k % 2 == 0 else "none"))
+            robot = "thesis10" if k % 2 == 0 else "biped12"
+            cfg = resolve(None, {"walk": {"robot": robot}})
             tmp = Path(tempfile.mkdtemp())
             out = run_walk(cfg, WalkRequest((3.0, 0.0), tmp, tmp / "lookup.sqlite"))
-            print(f"walk {k + 1} ({cfg.walk.guide}): {out.info['outcome']}, "
+            print(f"walk {k + 1} ({robot}, guide {cfg.walk.guide}): {out.info['outcome']}, "
                   f"{len(looks)} looks so far")
     finally:
-        eyes.Eyes.look = original
-    rows = np.array([[k.camera_est.eye[2] - k.camera_true.eye[2],
-                      *(_angles(k.camera_est) - _angles(k.camera_true))]
-                     for k in looks]).reshape(-1, 4)
+        eyes.Eyes.look, freeeyes.FreeEyes.look = guided, free
+    rows = np.array([[est.eye[2] - true.eye[2], *(_angles(est) - _angles(true))]
+                     for est, true in looks]).reshape(-1, 4)
     rows[:, 1:] = (rows[:, 1:] + np.pi) % (2 * np.pi) - np.pi
     # A look while the robot falls is not a pose the walk would range from.
     falling = (np.abs(rows[:, 1:]) > np.radians(5.0)).any(axis=1) | (np.abs(rows[:, 0]) > 0.05)
