@@ -10,6 +10,13 @@ and detecting is summed by wrapping those calls in this process. The reference
 with no camera; the ratio is a walk's loop (looks and frames included) over it. This host's
 speed drifts by half within minutes, so the reused-table walk and the bare loop alternate
 ``--repeats`` times and the median of the pairs' ratios is the figure.
+
+The second reference replays one walk's own motor commands (recorded once, in an untimed walk)
+with raw PyBullet calls on a world built as the walk builds its own (``walk_reference.
+replay_walk``): the same physics work as the walk, step for step (it ends where the walk
+ended), with no controller, camera or records. Its stepSimulation time against the bare
+loop's says whether the bare loop's physics is as costly as the walk's; the walk over the
+replay is the project's own cost per physics step.
 """
 
 from __future__ import annotations
@@ -23,11 +30,12 @@ import time
 from collections import defaultdict
 from pathlib import Path
 
-from walk_reference import bare_walk
+from walk_reference import bare_walk, replay_walk
 
 from biped_cli.config import resolve
 from biped_cli.experiments import walk as walk_mission
 from biped_cli.experiments.walk import WalkRequest, run_walk
+from biped_cli.locomotion.walking import motors
 from biped_cli.sim import scene, walkworld
 from biped_cli.sim.model import resolve_urdf
 from biped_cli.vision import features
@@ -90,6 +98,40 @@ def _bare_once(cfg, simulated_s: float) -> tuple[float, float, int]:
     return wall, time.process_time() - c0, steps
 
 
+def _record_commands(cfg, tmp: Path) -> tuple[list, float]:
+    """One untimed walk's motor commands per physics step, and its torso's final x (m)."""
+    inner_drive, inner_close = walkworld.WalkWorld.drive, walkworld.WalkWorld.close
+    log, end = [], []
+
+    def drive(self, angles, rates=None):
+        log.append((dict(angles), dict(rates or {})))
+        inner_drive(self, angles, rates)
+
+    def close(self):
+        end.append(self.torso_pose()[0][0])
+        inner_close(self)
+
+    walkworld.WalkWorld.drive, walkworld.WalkWorld.close = drive, close
+    try:
+        run_walk(cfg, WalkRequest((3.0, 0.0), tmp, tmp / "lookup.sqlite"))
+    finally:
+        walkworld.WalkWorld.drive, walkworld.WalkWorld.close = inner_drive, inner_close
+    return log[1:], end[0]  # the first drive is the world's own, at construction
+
+
+def _replay_once(cfg, commands: list) -> tuple[float, float, float]:
+    """The walk's commands replayed on a world built as the walk's: (loop wall s, of it
+    stepSimulation s, the torso's final x)."""
+    with walkworld.WalkWorld(cfg.physics, motors(cfg), True) as w:
+        w.add_ball(3.0, 0.0, cfg.vision.ball_radius_m, cfg.walk.ball_mass_kg)
+        joints = {n: w.joint_index(n) for n in w.joint_names}
+        m = w.motors
+        wall, stepping, end = replay_walk(w._p, w._robot, w._plane, joints, w._effort,
+                                          (m.position_gain, m.velocity_gain, m.max_speed_rad_s),
+                                          commands)
+    return wall, stepping, end[0]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5,
@@ -102,7 +144,8 @@ def main() -> None:
     _timed(walk_mission, "walk", "walk loop")  # the walk alone, looks and frames included
     tmp = Path(tempfile.mkdtemp())
     _walk_once(cfg, tmp, "first (learns the tables)")
-    pairs = []
+    commands, walk_end_x = _record_commands(cfg, tmp)
+    pairs, replays = [], []
     for i in range(repeats):
         walk = _walk_once(cfg, tmp, f"again {i + 1} (reuses them)")
         bare, bare_cpu, steps = _bare_once(cfg, walk["simulated"])
@@ -110,6 +153,11 @@ def main() -> None:
         print(f"  bare PyBullet loop, same URDF, guide and {walk['simulated']:.1f} simulated s "
               f"({steps} steps), no camera: {bare:.2f} s wall, {bare_cpu:.2f} s CPU; walk loop "
               f"/ bare {walk['walk'] / bare:.2f} wall, {walk['cpu'] / bare_cpu:.2f} CPU")
+        replay, stepping, end_x = _replay_once(cfg, commands)
+        replays.append((replay, stepping, walk["walk"]))
+        print(f"  raw replay of the walk's {len(commands)} commands: {replay:.2f} s wall (of it "
+              f"stepSimulation {stepping:.2f} s); it ends with the torso at x {end_x:.4f} m, "
+              f"the walk at {walk_end_x:.4f} m; walk loop / replay {walk['walk'] / replay:.2f}")
     med = statistics.median
     ratios = [w["walk"] / b for w, b, _ in pairs]
     cpu_ratios = [w["cpu"] / c for w, _, c in pairs]
@@ -123,6 +171,11 @@ def main() -> None:
     print(f"  renders and detection / bare loop: {med(w['seen'] / b for w, b, _ in pairs):.2f};"
           f" the rest of the walk loop (physics, controller, task, records) / bare loop: "
           f"{med((w['walk'] - w['seen']) / b for w, b, _ in pairs):.2f}")
+    print(f"raw replay of the walk's commands / bare loop: "
+          f"{med(r / b for (r, _, _), (_, b, _) in zip(replays, pairs)):.2f} (the same physics "
+          f"as the walk's: stepSimulation {med(s for _, s, _ in replays):.2f} s of its "
+          f"{med(r for r, _, _ in replays):.2f} s); walk loop / replay: "
+          f"{med(w / r for r, _, w in replays):.2f}")
 
 
 if __name__ == "__main__":

@@ -5,6 +5,11 @@ flags, a sagittal guide of the same kind (x slide, z slide, pitch hinge fixed to
 and per physics step what a controller needs at the least: position targets for the pitch
 joints (a sinusoidal gait), one step, the joint states, the torso pose and the ground
 contacts. No camera, no side view, no records. Only pybullet and the standard library.
+
+``replay_walk`` is the second reference: the walk's own motor commands, recorded from a walk,
+replayed open-loop by raw PyBullet calls on a world built as the walk builds its own (so the
+physics does exactly the walk's work: the replay ends where the walk ended), with the bare
+loop's queries per step.
 """
 
 from __future__ import annotations
@@ -67,3 +72,26 @@ def bare_walk(urdf: Path, simulated_s: float, time_step_s: float, solver_iterati
         p.getContactPoints(robot, plane)
     p.disconnect()
     return time.perf_counter() - t0, steps
+
+
+def replay_walk(p, robot: int, plane: int, joints: dict[str, int], effort: dict[str, float],
+                gains: tuple[float, float, float], commands: list) -> tuple[float, float, tuple]:
+    """Step ``commands`` (per physics step: angles and rates by joint name) with one
+    position-control call per joint, the walk's gains and effort limits; (wall s of the loop,
+    of it stepSimulation, the torso's final position)."""
+    kp, kd, max_speed = gains
+    control, step = pybullet.POSITION_CONTROL, p.stepSimulation
+    indices, stepping = list(joints.values()), 0.0
+    t0 = time.perf_counter()
+    for angles, rates in commands:
+        for name, q in angles.items():
+            p.setJointMotorControl2(robot, joints[name], control, q, rates.get(name, 0.0),
+                                    effort[name], kp, kd, max_speed)
+        t1 = time.perf_counter()
+        step()
+        stepping += time.perf_counter() - t1
+        p.getJointStates(robot, indices)
+        p.getBasePositionAndOrientation(robot)
+        p.getContactPoints(robot, plane)
+    wall = time.perf_counter() - t0
+    return wall, stepping, p.getBasePositionAndOrientation(robot)[0]
