@@ -90,7 +90,7 @@ class ThesisWalk:
         targets = self.ctl.command(r)  # its balance filters run on this tick's readings
         if settled:
             return False
-        pos = w.torso_pose()[0]
+        pos = w.torso_position()
         if self.ctl.landed_now is not None:
             self._landed(pos)
         self._drive(targets)
@@ -105,7 +105,7 @@ class ThesisWalk:
         kick's); False on a fall."""
         w = self.world
         r = read(w)
-        pos = w.torso_pose()[0]
+        pos = w.torso_position()
         self._drive(self.ctl.hold(r, pose, stage))
         w.step()
         self._record(w.sim_time_s, r, pos)

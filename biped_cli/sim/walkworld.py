@@ -181,6 +181,10 @@ class WalkWorld(Simulator):
         states = self._p.getJointStates(self._robot, self._indices)
         return {n: s[0] for n, s in zip(self.joint_names, states)}
 
+    def torso_position(self) -> tuple[float, float, float]:
+        """Simulation truth: the torso's position (m) (``torso_pose`` without its tilt)."""
+        return self._p.getBasePositionAndOrientation(self._robot)[0]
+
     def torso_pitch(self) -> tuple[float, float]:
         """IMU: torso pitch (rad, + leaning forward) and pitch rate (rad/s)."""
         _, orn = self._p.getBasePositionAndOrientation(self._robot)
@@ -213,12 +217,12 @@ class WalkWorld(Simulator):
 
     def _soles(self, sides: list[str]) -> tuple:
         """These feet's ``soles.SoleState`` as PyBullet has them now (no numpy: a walk reads
-        them every physics step and finds the margins at its end)."""
-        p, out = self._p, []
-        for side in sides:
-            st = p.getLinkState(self._robot, self._foot[side], 1, 1)  # velocity, FK
-            out.append((st[4], p.getMatrixFromQuaternion(st[5]), st[6], st[7]))
-        return tuple(out)
+        them every physics step and finds the margins at its end), both in one query."""
+        if not sides:
+            return ()
+        p, foot = self._p, self._foot
+        states = p.getLinkStates(self._robot, [foot[s] for s in sides], 1, 1)  # velocity, FK
+        return tuple((st[4], p.getMatrixFromQuaternion(st[5]), st[6], st[7]) for st in states)
 
     def ankle_x(self, side: str) -> float:
         """True x (m) of a foot's ankle (simulator truth: scoring and records)."""
