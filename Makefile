@@ -23,6 +23,7 @@ run: $(STAMP)
 ## cluster tests are test-cluster's (they need its extra; with it installed they would run twice)
 TEST_JOBS ?= 2
 test: $(STAMP)
+	$(BIN)/ruff check biped_cli tests benchmarks urdf docs
 	$(BIN)/python -m pytest -n $(TEST_JOBS) --dist loadfile -m 'not cluster'
 
 ## test-cluster: add the cluster extra (Ray) and run the two-node Ray cluster test (root, unshare)
