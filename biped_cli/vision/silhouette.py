@@ -28,21 +28,26 @@ def _outline_shape(elongation: float, radial_dir) -> tuple[np.ndarray, np.ndarra
         np.float32)
 
 
-def _scores(gx, gy, centres: np.ndarray, radii: np.ndarray, shape) -> np.ndarray:
+def _scores(gx, gy, centres: np.ndarray, radii: np.ndarray, shape, keep=None) -> np.ndarray:
     """Edge score of outlines, (C centres) x (K radii) -> (C, K): mean |gradient . normal| on
     the outline minus mean gradient on a ring just outside it, where the quiet ground is.
 
     Only outline points whose ring point lies inside the image count (a ball cut by the frame
     edge has no outline there); an outline with fewer than half its points inside scores
-    -inf.
+    -inf. keep (C, K) bool: only those outlines are scored, the others score -inf (each
+    outline's score is its own samples' alone, so the kept ones' are as without keep).
     """
     pts, nrm = shape
     h, w = gx.shape
-    c = centres.astype(np.float32)[:, None, None, :]
-    r = radii.astype(np.float32)[None, :, None, None]
+    full = np.full((len(centres), len(radii)), -np.inf)
+    ci, ki = np.nonzero(np.ones(full.shape, bool) if keep is None else keep)
+    if not len(ci):
+        return full
+    c = centres.astype(np.float32)[ci][:, None, :]
+    r = radii.astype(np.float32)[ki][:, None, None]
     out = []
     for ring in (1.0, 1.2):
-        p = (c + ring * r * pts).reshape(-1, len(pts), 2)
+        p = c + ring * r * pts
         mx, my = np.ascontiguousarray(p[..., 0]), np.ascontiguousarray(p[..., 1])
         sx = cv2.remap(gx, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
         sy = cv2.remap(gy, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
@@ -51,7 +56,8 @@ def _scores(gx, gy, centres: np.ndarray, radii: np.ndarray, shape) -> np.ndarray
     n = valid.sum(axis=1)
     score = ((out[0] - out[1]) * valid).sum(axis=1) / np.maximum(n, 1)
     score[n < 0.5 * len(pts)] = -np.inf
-    return score.reshape(len(centres), len(radii))
+    full[ci, ki] = score
+    return full
 
 
 def off_axis(centre_px, shape_hw, focal_px: float) -> tuple[float, tuple[float, float]]:
@@ -107,10 +113,11 @@ def refine_centre(gray: np.ndarray, centre_px, radius_px: float, search: float =
         radii = best_r * np.asarray(rel)
         offs = np.arange(-span, span + 1e-9, step)
         grid = np.stack(np.meshgrid(offs, offs), -1).reshape(-1, 2) + best_c
-        sc = _scores(gx, gy, grid, radii, shape)
+        keep = None  # the outlines that hold every matched point: the others are not scored
         if inside is not None:
             reach = np.hypot(*(grid[:, None, :] - inside[None]).transpose(2, 0, 1)).max(axis=1)
-            sc[reach[:, None] > radii[None, :] + 1.5] = -np.inf
+            keep = ~(reach[:, None] > radii[None, :] + 1.5)
+        sc = _scores(gx, gy, grid, radii, shape, keep)
         i, k = np.unravel_index(np.argmax(sc), sc.shape)
         best_c, best_r, best = grid[i], float(radii[k]), float(sc[i, k])
     background = float(np.median(np.hypot(gx, gy)))
