@@ -114,11 +114,16 @@ def features(m: dict, centres, radii) -> np.ndarray:
     my = np.ascontiguousarray((cs[:, 1, None, None] + ray * _SIN).reshape(n, -1))
     at = cv2.remap(m["stack"], mx, my, cv2.INTER_LINEAR,
                    borderMode=cv2.BORDER_REPLICATE).reshape(n, k, a, 3)
-    p = at[..., 0]
-    radial = np.abs(at[..., 1] * _COS + at[..., 2] * _SIN)  # grey edge across the rays
-    return np.concatenate([_quantiles(p).reshape(n, -1), _quantiles(radial[:, 2:5]).reshape(n, -1),
-                           _quantiles(p[:, 2] - p[:, 4]), _quantiles(radial[:, 3] - radial[:, 5])],
-                          axis=1)
+    # Every row whose quantiles are taken, in the features' order, so that one sort serves
+    # them all: the map at the seven radii, the grey edge across the rays at the middle three,
+    # the two contrasts across the circle (the edge is read at radii 2-5 only).
+    edge = np.abs(at[:, 2:6, :, 1] * _COS + at[:, 2:6, :, 2] * _SIN)
+    rows = np.empty((n, k + 5, a), np.float32)
+    rows[:, :k] = at[..., 0]
+    rows[:, k:k + 3] = edge[:, :3]
+    rows[:, k + 3] = rows[:, 2] - rows[:, 4]
+    rows[:, k + 4] = edge[:, 1] - edge[:, 3]
+    return _quantiles(rows).reshape(n, -1)
 
 
 def fit_features(centres, radii, fit) -> np.ndarray:
