@@ -30,6 +30,11 @@ _BINS = (10, 12, 12)  # Lab histogram bins (L, a, b)
 _MIN_DISC = 0.2  # least disc score (mean probability inside minus outside) to trust it
 
 
+# The pixels cv2.circle fills for a radius-2 dot about (0, 0), as (dy, dx): the matched points'
+# dots are stamped with it (as drawing each with cv2.circle does, without a call per point).
+_DOT = np.argwhere(cv2.circle(np.zeros((5, 5), np.uint8), (2, 2), 2, 1, -1)) - 2
+
+
 def _histogram(lab: np.ndarray, mask: np.ndarray) -> np.ndarray:
     """Normalised, smoothed Lab histogram of the masked pixels."""
     h = cv2.calcHist([lab], [0, 1, 2], mask, list(_BINS), [0, 256, 0, 256, 0, 256])
@@ -37,6 +42,17 @@ def _histogram(lab: np.ndarray, mask: np.ndarray) -> np.ndarray:
     for axis in range(3):  # a [1, 2, 1] blur along each axis: neighbouring colours agree
         h = 0.25 * np.roll(h, 1, axis) + 0.5 * h + 0.25 * np.roll(h, -1, axis)
     return h / max(float(h.sum()), 1e-9)
+
+
+def _dots(shape, pts) -> np.ndarray:
+    """A bool mask of shape with a radius-2 dot (cv2.circle's, filled) at each point, rounded
+    to the nearest pixel; the dots are cut at the mask's edges."""
+    uv = np.round(np.asarray(pts, np.float64).reshape(-1, 2)).astype(np.int64)
+    ys, xs = uv[:, 1, None] + _DOT[None, :, 0], uv[:, 0, None] + _DOT[None, :, 1]
+    ok = (ys >= 0) & (ys < shape[0]) & (xs >= 0) & (xs < shape[1])
+    near = np.zeros(shape, bool)
+    near[ys[ok], xs[ok]] = True
+    return near
 
 
 def ball_probability(frame_bgr: np.ndarray, centre_px, radius_px: float, inside_px=None):
@@ -57,23 +73,20 @@ def ball_probability(frame_bgr: np.ndarray, centre_px, radius_px: float, inside_
                       interpolation=cv2.INTER_AREA if s < 1 else cv2.INTER_LINEAR)
     lab = cv2.cvtColor(cv2.GaussianBlur(crop, (0, 0), 1.0), cv2.COLOR_BGR2Lab)
     ch, cw = lab.shape[:2]
-    yy, xx = np.mgrid[0:ch, 0:cw].astype(np.float32)
     c = ((centre_px[0] - x0) * s, (centre_px[1] - y0) * s)
-    d = np.hypot(xx - c[0], yy - c[1]) / _WORK_RADIUS_PX
+    d = np.hypot(np.arange(cw, dtype=np.float32)[None] - c[0],
+                 np.arange(ch, dtype=np.float32)[:, None] - c[1]) / _WORK_RADIUS_PX
     ball = d < _INNER
     if inside_px is not None and len(inside_px):
-        pts = (np.asarray(inside_px, np.float64) - (x0, y0)) * s
-        near = np.zeros((ch, cw), np.uint8)
-        for u, v in pts:
-            cv2.circle(near, (int(round(u)), int(round(v))), 2, 1, -1)
-        ball |= near > 0
+        ball |= _dots((ch, cw), (np.asarray(inside_px, np.float64) - (x0, y0)) * s)
     ground = (d > _RING[0]) & (d < _RING[1]) & ~ball
     if ball.sum() < 20 or ground.sum() < 20:
         return None
     hb = _histogram(lab, ball.astype(np.uint8))
     hg = _histogram(lab, ground.astype(np.uint8))
     idx = tuple((lab[..., i].astype(np.int32) * n) // 256 for i, n in enumerate(_BINS))
-    pb, pg = hb[idx], hg[idx]
+    flat = (idx[0] * _BINS[1] + idx[1]) * _BINS[2] + idx[2]  # each pixel's bin, as one index
+    pb, pg = hb.ravel()[flat], hg.ravel()[flat]
     prob = pb / np.maximum(pb + pg, 1e-9)
     prob[(pb + pg) < 1e-7] = 0.5  # a colour seen in neither sample says nothing
     return (255.0 * prob).astype(np.float32), s, (x0, y0)
