@@ -64,7 +64,7 @@ class Placer:
         # several times more than the product itself at this size on a loaded machine.
         f32 = lambda v: np.ascontiguousarray(v, np.float32)  # noqa: E731
         z = (f32(x).reshape(-1, len(self.mean)) - f32(self.mean)) / f32(self.scale)
-        h = np.tanh(cv2.gemm(z, f32(self.w1), 1.0, None, 0.0) + f32(self.b1))
+        h = np.tanh(_product(z, f32(self.w1)) + f32(self.b1))
         return cv2.gemm(h, f32(self.w2).reshape(-1, 1), 1.0, None, 0.0)[:, 0] + self.b2
 
     def save(self, path: Path) -> None:
@@ -73,6 +73,21 @@ class Placer:
                  b2=np.array([self.b2]))
 
 
+def _product(z: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """z @ w by cv2.gemm, from 100 rows of z (where it hands the product to OpenBLAS) in
+    blocks of ``_BLOCK`` rows, the last padded with zero rows: OpenBLAS splits a product over
+    its threads only from about 170 such rows, and on a loaded machine a look then waits
+    for a thread (median 7.9 ms a product of 533 circles, against 0.02 ms on one thread).
+    Each row of the product is that row's own dot products, so the rows are as unblocked,
+    bit for bit (checked on the walk's looks and the held-out ball set)."""
+    if len(z) < 100:  # OpenCV's own product: as before
+        return cv2.gemm(z, w, 1.0, None, 0.0)
+    zp = np.concatenate([z, np.zeros((-len(z) % _BLOCK, z.shape[1]), np.float32)])
+    return np.concatenate([cv2.gemm(zp[i:i + _BLOCK], w, 1.0, None, 0.0)
+                           for i in range(0, len(zp), _BLOCK)])[:len(z)]
+
+
+_BLOCK = 128  # rows of a product block (see _product)
 _LOADED: dict[str, Placer] = {}  # read once per process: detect runs on every look
 
 
@@ -135,14 +150,14 @@ def fit_features(centres, radii, fit) -> np.ndarray:
     c0, r0, ncc, view = fit
     off = np.hypot(cs[:, 0] - c0[0], cs[:, 1] - c0[1]) / r0
     n = len(cs)
-    return np.c_[off, np.log(rs / r0), np.full(n, ncc), np.full(n, float(view > 0))]
+    return np.column_stack([off, np.log(rs / r0), np.full(n, ncc), np.full(n, float(view > 0))])
 
 
 def describe(placer: Placer, m: dict, centres, radii, fit=None) -> np.ndarray:
     """The features the placer reads: ``features``, with ``fit_features`` when it is fit-aware
     (fit: the transform's centre, radius, correlation and view, map px)."""
     x = features(m, centres, radii)
-    return np.c_[x, fit_features(centres, radii, fit)] if placer.fit_aware else x
+    return np.concatenate([x, fit_features(centres, radii, fit)], 1) if placer.fit_aware else x
 
 
 def _quantiles(v: np.ndarray) -> np.ndarray:
