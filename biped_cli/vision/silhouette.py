@@ -28,33 +28,35 @@ def _outline_shape(elongation: float, radial_dir) -> tuple[np.ndarray, np.ndarra
         np.float32)
 
 
-def _scores(gx, gy, centres: np.ndarray, radii: np.ndarray, shape, keep=None) -> np.ndarray:
+def _scores(grad, centres: np.ndarray, radii: np.ndarray, shape, keep=None) -> np.ndarray:
     """Edge score of outlines, (C centres) x (K radii) -> (C, K): mean |gradient . normal| on
     the outline minus mean gradient on a ring just outside it, where the quiet ground is.
 
-    Only outline points whose ring point lies inside the image count (a ball cut by the frame
-    edge has no outline there); an outline with fewer than half its points inside scores
-    -inf. keep (C, K) bool: only those outlines are scored, the others score -inf (each
-    outline's score is its own samples' alone, so the kept ones' are as without keep).
+    grad: the image's x and y derivatives as the first two of three channels (one remap
+    samples both, at the outline and the ring at once). Only outline points whose ring point
+    lies inside the image count (a ball cut by the frame edge has no outline there); an
+    outline with fewer than half its points inside scores -inf. keep (C, K) bool: only those
+    outlines are scored, the others score -inf (each outline's score is its own samples'
+    alone, so the kept ones' are as without keep).
     """
     pts, nrm = shape
-    h, w = gx.shape
+    h, w = grad.shape[:2]
     full = np.full((len(centres), len(radii)), -np.inf)
     ci, ki = np.nonzero(np.ones(full.shape, bool) if keep is None else keep)
     if not len(ci):
         return full
     c = centres.astype(np.float32)[ci][:, None, :]
     r = radii.astype(np.float32)[ki][:, None, None]
-    out = []
-    for ring in (1.0, 1.2):
-        p = c + ring * r * pts
-        mx, my = np.ascontiguousarray(p[..., 0]), np.ascontiguousarray(p[..., 1])
-        sx = cv2.remap(gx, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
-        sy = cv2.remap(gy, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
-        out.append(np.abs(sx * nrm[:, 0] + sy * nrm[:, 1]) if ring == 1.0 else np.hypot(sx, sy))
+    p = np.concatenate([c + ring * r * pts for ring in (1.0, 1.2)])  # outlines, then rings
+    mx, my = np.ascontiguousarray(p[..., 0]), np.ascontiguousarray(p[..., 1])
+    at = cv2.remap(grad, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
+    m = len(ci)
+    sx, sy = at[..., 0], at[..., 1]
+    edge = np.abs(sx[:m] * nrm[:, 0] + sy[:m] * nrm[:, 1])
+    mx, my = mx[m:], my[m:]
     valid = (mx >= 0) & (mx <= w - 1) & (my >= 0) & (my <= h - 1)
     n = valid.sum(axis=1)
-    score = ((out[0] - out[1]) * valid).sum(axis=1) / np.maximum(n, 1)
+    score = ((edge - np.hypot(sx[m:], sy[m:])) * valid).sum(axis=1) / np.maximum(n, 1)
     score[n < 0.5 * len(pts)] = -np.inf
     full[ci, ki] = score
     return full
@@ -105,6 +107,7 @@ def refine_centre(gray: np.ndarray, centre_px, radius_px: float, search: float =
     inside = None if inside_px is None or not len(inside_px) else \
         (np.asarray(inside_px, np.float64) - (x0, y0)) * s
     best_c, best_r, best = c0, _WORK_RADIUS_PX, -1.0
+    grad = np.dstack([gx, gy, np.zeros_like(gx)])  # 3 channels: remap's fast path
     # Coarse-to-fine grid search over centre and radius (working pixels).
     lo, hi = radius_range
     coarse = tuple(np.geomspace(lo, hi, max(3, int(np.ceil(np.log(hi / lo) / 0.08)) + 1)))
@@ -117,7 +120,7 @@ def refine_centre(gray: np.ndarray, centre_px, radius_px: float, search: float =
         if inside is not None:
             reach = np.hypot(*(grid[:, None, :] - inside[None]).transpose(2, 0, 1)).max(axis=1)
             keep = ~(reach[:, None] > radii[None, :] + 1.5)
-        sc = _scores(gx, gy, grid, radii, shape, keep)
+        sc = _scores(grad, grid, radii, shape, keep)
         i, k = np.unravel_index(np.argmax(sc), sc.shape)
         best_c, best_r, best = grid[i], float(radii[k]), float(sc[i, k])
     background = float(np.median(np.hypot(gx, gy)))
