@@ -183,7 +183,8 @@ class VisionConfig:
                                choices=("fit", "first"))
     placer_margin: float = _f(1.0, "the learned placer's best circle replaces the outline's "
                               "only when it scores this many logits higher (1 for the fit "
-                              "model, 3 for the first)", "measured, tune part only (docs/vision.md)")
+                              "model, 3 for the first)",
+                              "measured, tune part only (docs/vision.md)")
     trusted_ncc: float = _f(0.85, "the fitted centre is kept, not refined on the outline, when "
                             "the warped reference correlates at least this well (the scene "
                             "shows the reference's side)", "measured")
