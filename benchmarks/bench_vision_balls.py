@@ -8,6 +8,9 @@ The set is tests/ball_scenes.py: balls of radius 15-150 px (four bands), flat an
 30 % partly occluded (up to 30 % of the ball hidden), half motion-blurred, JPEG'd, on grass,
 gravel, carpet and cluttered photos; ball-free frames of each kind, half with a look-alike.
 Found = a detection within 0.15 true radii of the true centre; farther off = "wrong place".
+--show-misses lists each ball missed with its cause, by the stage that lost it (never found;
+the fitted transform's centre right but placed off; the fit 0.15-0.5 R off and not brought
+within 0.15 R by the placing; the fit farther off), and counts the causes per kind.
 """
 
 from __future__ import annotations
@@ -18,6 +21,8 @@ import statistics
 import sys
 import time
 from pathlib import Path
+
+import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -64,12 +69,13 @@ def _part(part, args, cfg, ref, flat) -> None:
 
 
 def _run(part, args, cfg, ref, balls, empty, gen) -> None:
-    rows, ms = [], []
+    rows, ms, fits = [], [], []
     for s in balls:
         t = time.perf_counter()
         det = vision.detect(ref, s.bgr, cfg)
         ms.append((time.perf_counter() - t) * 1000)
         rows.append((s, _err(det, s)))
+        fits.append(_fit_err(ref, det, s))
     false, free_ms = [], []
     for s in empty:
         t = time.perf_counter()
@@ -108,10 +114,45 @@ def _run(part, args, cfg, ref, balls, empty, gen) -> None:
     if false:
         print("  false balls: " + ", ".join(s.name for s in false))
     if args.show_misses:
-        for s, e in rows:
-            if e is None or e >= 0.15:
-                print(f"  missed {s.name}: occluded {s.occluded:.2f}, blur {s.blur_px:.1f}, "
-                      f"{'none' if e is None else f'{e:.2f} R'}")
+        _misses(rows, fits)
+
+
+def _fit_err(ref, det, s) -> float | None:
+    """How far (true radii) the fitted transform put the ball's centre, before the outline
+    and the placer moved it; None without a detection."""
+    if det is None:
+        return None
+    c = np.asarray(det.affine) @ np.r_[ref.centre, 1.0]
+    return float(np.hypot(c[0] - s.centre_px[0], c[1] - s.centre_px[1]) / s.radius_px)
+
+
+def _cause(e, fit) -> str:
+    """Why a ball was missed, by the stage that lost it."""
+    if e is None:
+        return "never found"
+    if fit < 0.15:
+        return "fit right, placed off"
+    return "fit 0.15-0.5 R off, not recovered" if fit < 0.5 else "fit > 0.5 R off"
+
+
+def _misses(rows, fits) -> None:
+    """Each ball missed, with its cause (never found; the fitted transform's centre within
+    0.15 R but placed farther; the fit 0.15-0.5 R off, a 3-D ball's usual, and the placing not
+    bringing it within 0.15 R; the fit farther, a chance pattern or another place), then the
+    causes per kind."""
+    tally: dict = {}
+    for (s, e), fit in zip(rows, fits):
+        if e is None or e >= 0.15:
+            cause = _cause(e, fit)
+            tally[s.kind, cause] = tally.get((s.kind, cause), 0) + 1
+            print(f"  missed {s.name}: occluded {s.occluded:.2f}, blur {s.blur_px:.1f}, "
+                  f"{'none' if e is None else f'{e:.2f} R (fit {fit:.3f} R)'}: {cause}")
+    causes = ("never found", "fit right, placed off", "fit 0.15-0.5 R off, not recovered",
+              "fit > 0.5 R off")
+    print("  misses by cause:       " + "  ".join(
+        f"{c:>12}" for c in ("never found", "placed off", "fit < 0.5 R", "fit > 0.5 R")))
+    for k in ball_scenes.KINDS:
+        print(f"  {k:22} " + "  ".join(f"{tally.get((k, c), 0):12}" for c in causes))
 
 
 def main() -> None:
