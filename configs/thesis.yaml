@@ -112,6 +112,7 @@ vision:
   contrast_peak_margin: 1.7  # a contrast peak's region reaches this many of its radii from its centre (the peak's place and radius are coarse) [measured, docs/vision.md]
   region_max_radius_px: 40.0  # candidates are described afresh, upscaled, only when the ball's radius is under this (work px); larger balls have points enough in the whole frame [measured]
   large_regions: true  # candidates too large to be described afresh upscaled (a vote peak over region_max_radius_px, a wide contrast peak) are described afresh too when the whole frame's points do not verify them (a vote peak's region at the retry's bar): on gravel or a star field the texture takes the frame's strongest points; false: as before [measured, docs/vision.md]
+  region_px_at_scale: true  # region_max_radius_px holds in work px on an enlarged search_scales copy too: a vote peak of the 2x copy up to twice as wide there is described afresh, at the retry's bar (a small 3-D or blurred ball's only candidate is often the 2x copy's, with its radius over-estimated); false: only up to region_max_radius_px in the copy's own px, as before [measured, docs/vision.md]
   region_min_px: 10  # smallest candidate region side in the frame (px) [measured]
   region_contrast: 30.0  # local grey-level std that marks a textured candidate region [measured]
   refine_outline: true  # refine the centre on the ball's round outline near the matched position (the ball may show another side than the reference) [measured]

@@ -145,6 +145,13 @@ class VisionConfig:
                              "verify them (a vote peak's region at the retry's bar): on "
                              "gravel or a star field the texture takes the frame's strongest "
                              "points; false: as before", "measured, docs/vision.md")
+    region_px_at_scale: bool = _f(True, "region_max_radius_px holds in work px on an "
+                                  "enlarged search_scales copy too: a vote peak of the 2x "
+                                  "copy up to twice as wide there is described afresh, at the "
+                                  "retry's bar (a small 3-D or blurred ball's only candidate "
+                                  "is often the 2x copy's, with its radius over-estimated); "
+                                  "false: only up to region_max_radius_px in the copy's own "
+                                  "px, as before", "measured, docs/vision.md")
     region_min_px: int = _f(10, "smallest candidate region side in the frame (px)", "measured")
     region_contrast: float = _f(30.0, "local grey-level std that marks a textured candidate "
                                 "region", "measured")

@@ -121,7 +121,7 @@ def _search(ref: Reference, gray: np.ndarray, cfg: VisionConfig):
             break
         small = cv2.resize(gray, None, fx=scale, fy=scale,
                            interpolation=cv2.INTER_AREA if scale < 1 else cv2.INTER_LINEAR)
-        found = _search_scale(ref, small, cfg, blobs=False)
+        found = _search_scale(ref, small, cfg, blobs=False, scale=scale)
         if found is not None:
             res, box, how = found
             res = dict(res, affine=res["affine"] / scale, pts=res["pts"].copy())
@@ -142,7 +142,7 @@ def _search(ref: Reference, gray: np.ndarray, cfg: VisionConfig):
 
 
 def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bool,
-                  large: list | None = None):
+                  large: list | None = None, scale: float = 1.0):
     """The first verified candidate in this copy of the frame, or None; the boxes of the
     large vote peaks that did not verify on the whole frame's points, and of the widest
     contrast peaks, go to ``large``."""
@@ -161,14 +161,11 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
             return found, _clip(cand.box, w, h), "vote peak, whole-frame points"
     region_det = make_detector(cfg.detector, cfg.n_scene_points)
     small = 2.6 * cfg.region_max_radius_px  # widest region worth describing afresh
+    wider = small * max(1.0, scale if cfg.region_px_at_scale else 1.0)  # as wide in work px
     blob_boxes = contrast_blobs(gray, cfg) if blobs else []
-    # Likewise a small ball showing the reference's side is a contrast blob whose region
-    # verifies on the reference's own points alone, at a trusted correlation.
-    for box in blob_boxes:
-        if max(box[2:]) <= small:
-            found = search_region(ref, region_det, gray, box, cfg, own_only=True)
-            if found is not None and found["ncc"] >= cfg.trusted_ncc:
-                return found, box, "contrast blob, region described afresh"
+    found = _quick_look(ref, region_det, gray, cfg, blob_boxes, small)
+    if found is not None:
+        return found
     pairs = np.concatenate([pairs, match(ref, desc, cfg, "synthesised")])
     tried, searched = [], []
     for cand in vote_candidates(ref, pts, pairs, gray.shape, cfg):
@@ -180,8 +177,9 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
                        views=1 if max(box[2:]) <= small else None)
         if found is not None:
             return found, box, "vote peak, whole-frame points"
-        if max(box[2:]) <= small:
-            found = search_region(ref, region_det, gray, box, cfg)
+        if max(box[2:]) <= wider:
+            # a 2x copy's peak wider than small at the retry's bar (a checker passed the first)
+            found = search_region(ref, region_det, gray, box, cfg, strict=max(box[2:]) > small)
             if found is not None:
                 return found, box, "vote peak, region described afresh"
             tried.append(cand)
@@ -203,6 +201,19 @@ def _search_scale(ref: Reference, gray: np.ndarray, cfg: VisionConfig, blobs: bo
             return found, box, "contrast blob, region described afresh"
         searched += [box] if max(bw, bh) <= small else []
     return _deblurred(ref, region_det, gray, cfg, searched)
+
+
+def _quick_look(ref: Reference, det, gray: np.ndarray, cfg: VisionConfig, blob_boxes,
+                small: float):
+    """Like the first vote peak, a small ball showing the reference's side is a contrast blob
+    whose region verifies on the reference's own points alone, at a trusted correlation:
+    (result, box, how) or None."""
+    for box in blob_boxes:
+        if max(box[2:]) <= small:
+            found = search_region(ref, det, gray, box, cfg, own_only=True)
+            if found is not None and found["ncc"] >= cfg.trusted_ncc:
+                return found, box, "contrast blob, region described afresh"
+    return None
 
 
 def _deblurred(ref: Reference, det, gray: np.ndarray, cfg: VisionConfig, boxes):
